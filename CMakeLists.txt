@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(lockworm VERSION 0.1.0 DESCRIPTION "C. elegans neural-hardware / physics co-simulation" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(LOCKWORM_WERROR "Treat warnings in project code as errors" OFF)
+option(LOCKWORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LOCKWORM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+set(LOCKWORM_CONNECTOME_DIR "${PROJECT_SOURCE_DIR}/../shared/data/connectome" CACHE PATH
+    "Folder with the published connectome tables (read in place, never copied)")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+include(cmake/cholmod.cmake)
+
+# Warnings for project targets only; Eigen and the system headers stay quiet.
+add_library(lockworm_warnings INTERFACE)
+target_compile_options(lockworm_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${LOCKWORM_WERROR}>:-Werror>)
+if(LOCKWORM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+enable_testing()
+add_subdirectory(physics)
+add_subdirectory(bridge)
+add_subdirectory(cli)
+add_subdirectory(tests)
+if(LOCKWORM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

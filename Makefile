@@ -1,0 +1,37 @@
+# Thin wrapper over the CMake presets: installs missing Debian packages, then
+# configures, builds and runs. The build tree is build/.
+.PHONY: all deps build demo test sanitize bench clean
+
+DEMO_SCENE ?= scenes/seed-crawl.json
+DEMO_OUT   ?= build/demo
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+build: deps
+	cmake --preset default
+	cmake --build --preset default
+
+demo: build
+	rm -rf $(DEMO_OUT)
+	build/bin/lockworm run $(DEMO_SCENE) --out $(DEMO_OUT)
+	@echo "demo results: $(DEMO_OUT)/summary.json and $(DEMO_OUT)/trajectory.csv"
+
+# The whole suite: the optimised build, then the unit tests again under
+# AddressSanitizer and UndefinedBehaviorSanitizer.
+test: build
+	ctest --preset default
+	$(MAKE) --no-print-directory sanitize
+
+sanitize: deps
+	cmake --preset sanitize
+	cmake --build --preset sanitize
+	ctest --preset sanitize
+
+bench: build
+	build/bin/lockworm-bench
+
+clean:
+	rm -rf build

@@ -1,0 +1,246 @@
+#include "bridge/scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <vector>
+
+namespace lockworm::bridge {
+
+namespace {
+
+using nlohmann::json;
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// Reads one JSON object, remembers which keys were used and rejects the rest.
+// Every value read is also written to `resolved`, so the resolved scene holds
+// each default that applied.
+class Reader {
+ public:
+  Reader(const json& object, std::string path, std::string file, json& resolved)
+      : object_(object), path_(std::move(path)), file_(std::move(file)), resolved_(resolved) {
+    if (!object_.is_object()) fail(path_.empty() ? "the document" : path_, "must be a JSON object");
+    resolved_ = json::object();
+  }
+
+  [[noreturn]] void fail(const std::string& key_path, const std::string& why) const {
+    throw SceneError(file_ + ": " + key_path + ": " + why);
+  }
+
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  const json* find(const std::string& key) {
+    used_.insert(key);
+    const auto it = object_.find(key);
+    return it == object_.end() ? nullptr : &*it;
+  }
+
+  double number(const std::string& key, double fallback, double lo, double hi, const std::string& allowed) {
+    double value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_number()) fail(key_path(key), "must be a number; allowed: " + allowed);
+      value = v->get<double>();
+      if (!std::isfinite(value) || value < lo || value > hi)
+        fail(key_path(key), to_text(value) + " is out of range; allowed: " + allowed);
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  int integer(const std::string& key, int fallback, int lo, int hi) {
+    int value = fallback;
+    const std::string allowed = "an integer " + std::to_string(lo) + ".." + std::to_string(hi);
+    if (const json* v = find(key)) {
+      if (!v->is_number_integer()) fail(key_path(key), "must be " + allowed);
+      const auto raw = v->get<long long>();
+      if (raw < lo || raw > hi) fail(key_path(key), std::to_string(raw) + " is out of range; allowed: " + allowed);
+      value = static_cast<int>(raw);
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    bool value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_boolean()) fail(key_path(key), "must be true or false");
+      value = v->get<bool>();
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed) {
+    std::string value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_string()) fail(key_path(key), "must be a string; allowed: " + join(allowed));
+      value = v->get<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
+        fail(key_path(key), "'" + value + "' is not allowed; allowed: " + join(allowed));
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  std::array<double, 2> pair(const std::string& key, std::array<double, 2> fallback, double limit,
+                             const std::string& allowed) {
+    std::array<double, 2> value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
+        fail(key_path(key), "must be an array of two numbers; allowed: " + allowed);
+      value = {(*v)[0].get<double>(), (*v)[1].get<double>()};
+      for (double x : value)
+        if (!std::isfinite(x) || std::abs(x) > limit) fail(key_path(key), "out of range; allowed: " + allowed);
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  // A nested object; absent means all of its defaults.
+  Reader child(const std::string& key) {
+    static const json empty = json::object();
+    const json* v = find(key);
+    return Reader(v ? *v : empty, key_path(key), file_, resolved_[key]);
+  }
+
+  void finish() const {
+    std::vector<std::string> known(used_.begin(), used_.end());
+    for (auto it = object_.begin(); it != object_.end(); ++it)
+      if (!used_.count(it.key()))
+        fail(key_path(it.key()), "unknown key; allowed here: " + join(known));
+  }
+
+ private:
+  static std::string to_text(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  const json& object_;
+  std::string path_;
+  std::string file_;
+  json& resolved_;
+  std::set<std::string> used_;
+};
+
+void read_spring(Reader r, physics::BiphasicSpringParams& s) {
+  s.k1 = r.number("k1", s.k1, 0.0, 1e12, "0..1e12 N/m");
+  s.k2 = r.number("k2", s.k2, s.k1, 1e15, ">= k1, N/m");
+  s.threshold_strain = r.number("threshold_strain", s.threshold_strain, 1e-6, 10.0, "1e-6..10");
+  s.damping = r.number("damping", s.damping, 0.0, 1e9, "0..1e9 kg/s");
+  r.finish();
+}
+
+}  // namespace
+
+Scene parse_scene(const json& document, const std::string& name) {
+  Scene scene;
+  scene.source = name;
+  Reader top(document, "", name, scene.resolved);
+
+  {
+    Reader w = top.child("worm");
+    const std::string preset = w.choice("preset", "seed2014", physics::preset_names());
+    scene.physics = physics::preset_by_name(preset);
+    physics::ModelParams& p = scene.physics;
+    p.body.rings = w.integer("rings", p.body.rings, 13, 201);
+    p.body.nodes_per_ring = w.integer("nodes_per_ring", p.body.nodes_per_ring, 4, 12);
+    if (p.body.nodes_per_ring != 4 && p.body.nodes_per_ring != 6 && p.body.nodes_per_ring != 8 &&
+        p.body.nodes_per_ring != 12)
+      w.fail(w.key_path("nodes_per_ring"), std::to_string(p.body.nodes_per_ring) + " is not allowed; allowed: 4, 6, 8, 12");
+    p.body.length = 1e-3 * w.number("length_mm", 1e3 * p.body.length, 0.1, 10.0, "0.1..10 mm");
+    p.body.radius = 1e-6 * w.number("radius_um", 1e6 * p.body.radius, 5.0, 500.0, "5..500 um");
+    p.body.density = w.number("density_kg_m3", p.body.density, 1.0, 1e12, "1..1e12 kg/m^3");
+    const auto pos = w.pair("position_mm", {0.0, 0.0}, 1e3, "[x, y], |x|, |y| <= 1000 mm");
+    scene.pose.x = 1e-3 * pos[0];
+    scene.pose.y = 1e-3 * pos[1];
+    scene.pose.heading = w.number("heading_deg", 0.0, -360.0, 360.0, "-360..360 degrees") * std::numbers::pi / 180.0;
+    const std::string side =
+        w.choice("lying_on", preset == "physiological" ? "left" : "ventral", {"ventral", "left", "right"});
+    scene.pose.side = side == "left" ? physics::LyingSide::left
+                      : side == "right" ? physics::LyingSide::right
+                                        : physics::LyingSide::ventral;
+    read_spring(w.child("ring_spring"), p.ring);
+    read_spring(w.child("muscle_spring"), p.muscle);
+    p.active_rest_fraction = w.number("active_rest_fraction", p.active_rest_fraction, 0.05, 1.0, "0.05..1");
+    const std::string fem = w.choice("fem", physics::to_string(p.fem), {"corotational", "linear", "off"});
+    p.fem = fem == "off" ? physics::FemMode::off : fem == "linear" ? physics::FemMode::linear : physics::FemMode::corotational;
+    p.young_modulus = w.number("young_modulus_pa", p.young_modulus, 1.0, 1e10, "1..1e10 Pa");
+    p.poisson_ratio = w.number("poisson_ratio", p.poisson_ratio, 0.0, 0.49, "0..0.49");
+    w.finish();
+  }
+  physics::ModelParams& p = scene.physics;
+  {
+    Reader m = top.child("medium");
+    p.floor = m.boolean("floor", p.floor);
+    p.mu_along = m.number("mu_along", p.mu_along, 0.0, 10.0, "0..10");
+    p.mu_across = m.number("mu_across", p.mu_across, 0.0, 10.0, "0..10");
+    if (!m.boolean("gravity", true)) p.gravity = physics::Vec3::Zero();
+    m.finish();
+  }
+  {
+    Reader s = top.child("solver");
+    const std::string integ = s.choice("integrator", physics::to_string(p.integrator),
+                                       {"implicit-euler-cholmod", "implicit-euler-cg", "symplectic-euler"});
+    p.integrator = integ == "implicit-euler-cg"  ? physics::IntegratorKind::implicit_euler_cg
+                   : integ == "symplectic-euler" ? physics::IntegratorKind::symplectic_euler
+                                                 : physics::IntegratorKind::implicit_euler_cholmod;
+    p.dt = s.number("dt_s", p.dt, 1e-7, 1e-2, "1e-7..1e-2 s");
+    p.cg_tolerance = s.number("cg_tolerance", p.cg_tolerance, 1e-14, 1e-2, "1e-14..1e-2");
+    p.cg_max_iterations = s.integer("cg_max_iterations", p.cg_max_iterations, 1, 1000000);
+    p.contact_iterations = s.integer("contact_iterations", p.contact_iterations, 1, 100000);
+    p.contact_tolerance = s.number("contact_tolerance", p.contact_tolerance, 1e-15, 1e-1, "1e-15..0.1");
+    s.finish();
+  }
+  {
+    Reader d = top.child("driver");
+    d.choice("type", "sine", {"sine"});
+    physics::SineDriverParams& sd = scene.driver;
+    if (p.preset == "physiological") sd.amplitude = 10.0;
+    sd.amplitude = d.number("amplitude", sd.amplitude, 0.0, 1e6, "0..1e6 (C of seed eq. 7)");
+    sd.period = d.number("period_s", sd.period, 0.05, 100.0, "0.05..100 s");
+    sd.phase = d.number("phase_rad", sd.phase, -100.0, 100.0, "-100..100 rad");
+    sd.forward = d.choice("direction", "forward", {"forward", "backward"}) == "forward";
+    sd.plane = d.choice("plane", scene.pose.side == physics::LyingSide::ventral ? "left-right" : "dorsal-ventral",
+                        {"left-right", "dorsal-ventral"}) == "left-right"
+                   ? physics::BendPlane::left_right
+                   : physics::BendPlane::dorsal_ventral;
+    sd.onset = d.number("onset_s", sd.onset, 0.0, 1e5, "0..1e5 s");
+    d.finish();
+  }
+  {
+    Reader r = top.child("run");
+    scene.run.duration = r.number("duration_s", scene.run.duration, 1e-6, 1e5, "1e-6..1e5 s");
+    scene.run.trajectory_every = r.integer("trajectory_every", scene.run.trajectory_every, 1, 1000000);
+    r.finish();
+  }
+  top.finish();
+  try {
+    physics::validate(p);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(name + ": " + e.what());
+  }
+  return scene;
+}
+
+Scene load_scene(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw SceneError(file.string() + ": cannot open the scene file");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw SceneError(file.string() + ": not valid JSON: " + e.what());
+  }
+  return parse_scene(doc, file.string());
+}
+
+}  // namespace lockworm::bridge

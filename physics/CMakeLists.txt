@@ -1,0 +1,16 @@
+# The worm physics core. Eigen-heavy stages live in separate translation units
+# so that a change to one does not recompile the others.
+add_library(lockworm_physics STATIC
+  params.cpp
+  body.cpp
+  springs.cpp
+  fem.cpp
+  contact.cpp
+  forces.cpp
+  model.cpp
+  integrator.cpp
+  sine_driver.cpp
+  gait.cpp
+)
+target_include_directories(lockworm_physics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lockworm_physics PUBLIC Eigen3::Eigen PRIVATE lockworm_cholmod lockworm_warnings)

@@ -1,0 +1,82 @@
+#include "physics/forces.hpp"
+
+#include <algorithm>
+
+#include "physics/springs.hpp"
+
+namespace lockworm::physics {
+
+namespace {
+
+const BiphasicSpringParams& spring_params(const ModelParams& p, const Spring& s) {
+  return s.kind == SpringKind::ring ? p.ring : p.muscle;
+}
+
+BiphasicLaw passive_law(const ModelParams& p, const Spring& s) {
+  const BiphasicSpringParams& sp = spring_params(p, s);
+  return {sp.k1, sp.k2, s.rest_length, (1.0 + sp.threshold_strain) * s.rest_length};
+}
+
+bool is_muscle(const Spring& s) { return s.kind == SpringKind::longitudinal && s.quadrant != Quadrant::none; }
+
+BiphasicLaw muscle_law(const Model& m, const Spring& s, double activation) {
+  return active_law(activation, m.params().muscle.k1, m.params().active_rest_fraction * s.rest_length);
+}
+
+}  // namespace
+
+double spring_activation(const Model& model, const Spring& s, const VecX& theta) {
+  if (!is_muscle(s) || s.segment < 0 || s.segment >= model.muscles().segments) return 0.0;
+  return std::max(0.0, model.muscles().segment_theta(s.quadrant, s.segment, theta));
+}
+
+void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
+                     ForceAssembly& out) {
+  const ModelParams& p = model.params();
+  const int n = model.node_count();
+  out.force.setZero(3 * n);
+  out.stiffness.clear();
+  out.damping.clear();
+
+  for (int i = 0; i < n; ++i) out.force.segment<3>(3 * i) += model.mass()[3 * i] * p.gravity;
+
+  for (const Spring& s : model.geometry().springs) {
+    const BiphasicLaw passive = passive_law(p, s);
+    const double c = spring_params(p, s).damping;
+    spring_add_force(passive, x, s.a, s.b, out.force);
+    damper_add_force(c, x, v, s.a, s.b, out.force);
+    if (jacobians) {
+      spring_add_stiffness(passive, x, s.a, s.b, true, out.stiffness);
+      damper_add_jacobian(c, x, s.a, s.b, out.damping);
+    }
+    if (is_muscle(s)) {
+      // Added even when inactive so the sparsity pattern stays fixed.
+      const BiphasicLaw active = muscle_law(model, s, spring_activation(model, s, theta));
+      spring_add_force(active, x, s.a, s.b, out.force);
+      if (jacobians) spring_add_stiffness(active, x, s.a, s.b, true, out.stiffness);
+    }
+  }
+
+  for (const HexElement& e : model.hexes()) {
+    hex_add_force(e, p.fem, model.lame(), x, out.force);
+    if (jacobians) hex_add_stiffness(e, p.fem, model.lame(), x, false, out.stiffness);
+  }
+}
+
+double potential_energy(const Model& model, const VecX& x, const VecX& theta) {
+  const ModelParams& p = model.params();
+  double e = 0.0;
+  for (int i = 0; i < model.node_count(); ++i) e -= model.mass()[3 * i] * p.gravity.dot(node(x, i));
+  for (const Spring& s : model.geometry().springs) {
+    e += spring_energy(passive_law(p, s), x, s.a, s.b);
+    if (is_muscle(s)) e += spring_energy(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b);
+  }
+  for (const HexElement& h : model.hexes()) e += hex_energy(h, p.fem, model.lame(), x);
+  return e;
+}
+
+double kinetic_energy(const Model& model, const VecX& v) {
+  return 0.5 * v.dot(model.mass().cwiseProduct(v));
+}
+
+}  // namespace lockworm::physics

@@ -1,0 +1,28 @@
+// One assembly of every force and its Jacobians, shared by all integrators:
+// passive biphasic springs, dashpots, active muscles, FEM pressure, gravity.
+// (Contact is not a force here: it is solved as a complementarity problem
+// after the free motion, see contact.hpp.)
+#pragma once
+
+#include "physics/model.hpp"
+
+namespace lockworm::physics {
+
+struct ForceAssembly {
+  VecX force;           // f(x, v)
+  Triplets stiffness;   // K = -df/dx (positive semi-definite form)
+  Triplets damping;     // D = -df/dv
+};
+
+// Activation of the muscle spring s, from theta (negative theta counts as 0:
+// muscles only pull).
+double spring_activation(const Model& model, const Spring& s, const VecX& theta);
+
+void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
+                     ForceAssembly& out);
+
+// Conservative energy (springs, active muscles, FEM, gravity) and kinetic energy.
+double potential_energy(const Model& model, const VecX& x, const VecX& theta);
+double kinetic_energy(const Model& model, const VecX& v);
+
+}  // namespace lockworm::physics

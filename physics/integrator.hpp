@@ -1,0 +1,38 @@
+// Time integration. All three integrators share the force assembly
+// (forces.hpp) and the contact solve (contact.hpp):
+//  - implicit Euler, linearised once per step (SOFA's EulerImplicit):
+//      (M + dt D + dt^2 K) dv = dt (f - dt K v)
+//    solved by conjugate gradients (the seed's solver) or by a sparse
+//    Cholesky factorisation (SuiteSparse CHOLMOD);
+//  - semi-implicit (symplectic) Euler: M dv = dt f(x, v), then x += dt v.
+// Then contact: the Delassus operator W = J A^-1 J^T of the step's matrix A
+// for the nodes about to touch the floor, the NCP for the impulses p, and
+// v += A^-1 J^T p, x += dt v.
+#pragma once
+
+#include <memory>
+
+#include "physics/model.hpp"
+
+namespace lockworm::physics {
+
+class Stepper {
+ public:
+  explicit Stepper(const Model& model);
+  ~Stepper();
+  Stepper(const Stepper&) = delete;
+  Stepper& operator=(const Stepper&) = delete;
+
+  // Advances the state by the model's dt with the activations in
+  // state.theta. Throws DivergenceError when the guard trips.
+  void step(State& state);
+
+  const Model& model() const { return model_; }
+
+ private:
+  struct Workspace;
+  const Model& model_;
+  std::unique_ptr<Workspace> work_;
+};
+
+}  // namespace lockworm::physics

@@ -1,0 +1,80 @@
+// The immutable Model (built once from parameters) and the mutable State that
+// steps, after MuJoCo's mjModel/mjData split: every stage takes
+// (const Model&, State&).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "physics/body.hpp"
+#include "physics/fem.hpp"
+#include "physics/params.hpp"
+#include "physics/types.hpp"
+
+namespace lockworm::physics {
+
+struct State {
+  VecX x;          // node positions, 3 x nodes (m)
+  VecX v;          // node velocities (m/s)
+  VecX theta;      // activation per named muscle (kMuscleCount), set before each step
+  double time = 0.0;
+  std::int64_t step = 0;
+
+  // Contact impulses of the last step, per node, in that node's contact frame
+  // (n, t1, t2): the warm start of the next contact solve.
+  std::vector<int> contact_nodes;
+  VecX contact_impulse;
+
+  // Diagnostics of the last step.
+  int linear_iterations = 0;  // CG iterations (0 for direct solves)
+  int contact_sweeps = 0;
+  bool contact_converged = true;
+};
+
+// Thrown by the divergence guard: the run stops at the offending step.
+class DivergenceError : public std::runtime_error {
+ public:
+  DivergenceError(std::int64_t step, double time, int node, const std::string& what);
+  std::int64_t step;
+  double time;
+  int node;
+};
+
+class Model {
+ public:
+  // The worm of params.body. Validates params (std::invalid_argument).
+  static Model worm(const ModelParams& params);
+  // Any body made of nodes, springs and hexahedra (test blocks, ...).
+  static Model from_geometry(Geometry geometry, const ModelParams& params);
+
+  const ModelParams& params() const { return params_; }
+  const Geometry& geometry() const { return geometry_; }
+  const MuscleMap& muscles() const { return muscles_; }
+  const std::vector<HexElement>& hexes() const { return hexes_; }
+  const Lame& lame() const { return lame_; }
+  int node_count() const { return static_cast<int>(geometry_.node_mass.size()); }
+  const VecX& mass() const { return mass_; }  // per degree of freedom (3 x nodes)
+  bool is_worm() const { return !geometry_.rings.empty(); }
+  // Ring of each node (worm), -1 for other bodies.
+  int ring_of(int node) const { return node_ring_[static_cast<std::size_t>(node)]; }
+
+  State make_state(const VecX& positions) const;
+  State initial_state(const Pose& pose) const;  // worm only
+
+ private:
+  Model(Geometry geometry, const ModelParams& params);
+  ModelParams params_;
+  Geometry geometry_;
+  MuscleMap muscles_;
+  std::vector<HexElement> hexes_;
+  Lame lame_;
+  VecX mass_;
+  std::vector<int> node_ring_;
+};
+
+// Centre of each ring (mean of its surface nodes), head first: the midline.
+std::vector<Vec3> ring_centres(const Model& model, const VecX& x);
+
+}  // namespace lockworm::physics

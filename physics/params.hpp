@@ -1,0 +1,103 @@
+// Parameters of the worm model: one struct with inline defaults (Box2D's
+// definition-struct idiom), two named presets, and validation that names the
+// offending field. Model::build() turns a ModelParams into an immutable Model.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "physics/fem.hpp"
+#include "physics/types.hpp"
+
+namespace lockworm::physics {
+
+enum class IntegratorKind { implicit_euler_cg, implicit_euler_cholmod, symplectic_euler };
+
+// Which side of the worm touches the floor. A real worm crawls on its left or
+// right side, so dorsoventral bending lies in the floor plane; the seed's
+// model lies on its belly and bends left against right.
+enum class LyingSide { left, right, ventral };
+
+// Biphasic spring (seed eq. 1): stiffness k1 up to threshold_strain, k2
+// beyond, so elongation effectively stops at the threshold. The force is
+// continuous at the threshold (energy-consistent form). damping is the
+// dashpot of seed eq. 2, along the spring.
+struct BiphasicSpringParams {
+  double k1 = 0.2;                // N/m
+  double k2 = 20.0;               // N/m, beyond the threshold
+  double threshold_strain = 0.1;  // (l - l0) / l0 where k2 takes over
+  double damping = 1.0e-3;        // kg/s
+};
+
+struct BodyParams {
+  int rings = 25;                     // 13..201
+  int nodes_per_ring = 4;             // 4, 6, 8 or 12
+  double length = 1.0e-3;             // m
+  double radius = 40.0e-6;            // m, mid-body (80 um wide)
+  double end_radius_fraction = 0.35;  // first and last ring radius / mid-body radius
+  double density = 1070.0;            // kg/m^3, lumped onto the nodes by hexahedron volume
+};
+
+struct ModelParams {
+  std::string preset = "seed2014";
+  BodyParams body;
+  // The seed's 200 N/m, 100 N/m and 1 kg/s are bare numbers of a SOFA scene;
+  // read in SOFA's usual mm-g-s units (force unit 1 uN) they are 0.2 N/m,
+  // 0.1 N/m and 1e-3 kg/s, which puts the springs and the 5 kPa FEM (the
+  // same number in mm-g-s and SI) at comparable stiffness on a 1 mm body.
+  // Read as SI instead, the springs are ~1000x stiffer than the FEM, the
+  // body has no torsional stiffness and rolls over instead of crawling.
+  BiphasicSpringParams ring{0.2, 20.0, 0.1, 1.0e-3};     // keep the cross-section
+  BiphasicSpringParams muscle{0.1, 10.0, 0.1, 1.0e-3};   // longitudinal, in four quadrants
+  // Active muscle (seed eq. 3): f = -theta * ks * (l - lr) along the spring,
+  // theta >= 0 set per named muscle each step; lr = active_rest_fraction * l0
+  // is the length a fully activated muscle pulls towards.
+  double active_rest_fraction = 0.8;
+
+  FemMode fem = FemMode::corotational;
+  double young_modulus = 5.0e3;  // Pa
+  double poisson_ratio = 0.45;
+
+  Vec3 gravity{0.0, 0.0, -9.81};  // m/s^2
+  bool floor = true;              // plane z = floor_height, normal +z
+  double floor_height = 0.0;
+  double mu_along = 0.7;          // Coulomb friction along the body axis
+  double mu_across = 0.7;         // and across it (anisotropic when they differ)
+  int contact_iterations = 100;   // projected Gauss-Seidel sweeps at most
+  double contact_tolerance = 1e-6;  // relative change of the impulses in one sweep
+
+  IntegratorKind integrator = IntegratorKind::implicit_euler_cholmod;
+  double dt = 1.0e-3;             // s
+  double cg_tolerance = 1e-10;    // relative residual of each CG solve
+  int cg_max_iterations = 2000;
+
+  // Divergence guard: a node faster than this, or farther than
+  // max_distance from the origin, or any NaN/Inf, stops the run.
+  double max_speed = 10.0;        // m/s (a worm crawls at ~2e-4 m/s)
+  double max_distance = 1.0;      // m
+};
+
+// The paper's constants (seed section 4.2): ring springs 200, muscles 100,
+// dampers 1 (mm-g-s units, see ModelParams::ring), mu = 0.7, E = 5 kPa,
+// nu = 0.45 (C = 2000 is the sine driver's, see sine_driver.hpp); the worm
+// lies on its belly.
+ModelParams preset_seed2014();
+// The seed's body on agar as a real worm crawls: lying on its side (the
+// scene's default pose for this preset), anisotropic friction, a smoother
+// activation (C = 10, see bridge/scene.cpp).
+ModelParams preset_physiological();
+// By name ("seed2014", "physiological"); throws std::invalid_argument naming
+// the allowed names.
+ModelParams preset_by_name(std::string_view name);
+std::vector<std::string> preset_names();
+
+// Throws std::invalid_argument("<field>: <value> <why>; allowed: ...") for the
+// first out-of-range field.
+void validate(const ModelParams& p);
+
+const char* to_string(IntegratorKind k);
+const char* to_string(FemMode m);
+const char* to_string(LyingSide s);
+
+}  // namespace lockworm::physics

@@ -1,0 +1,83 @@
+#include "physics/springs.hpp"
+
+#include <algorithm>
+
+namespace lockworm::physics {
+
+double BiphasicLaw::energy(double l) const {
+  if (l <= threshold) return 0.5 * k1 * (l - rest) * (l - rest);
+  const double at = threshold - rest;
+  const double beyond = l - threshold;
+  return 0.5 * k1 * at * at + k1 * at * beyond + 0.5 * k2 * beyond * beyond;
+}
+
+double BiphasicLaw::tension(double l) const {
+  if (l <= threshold) return k1 * (l - rest);
+  return k1 * (threshold - rest) + k2 * (l - threshold);
+}
+
+double BiphasicLaw::stiffness(double l) const { return l <= threshold ? k1 : k2; }
+
+namespace {
+
+struct Axis {
+  Vec3 u;
+  double length;
+};
+
+Axis axis(const VecX& x, int a, int b) {
+  const Vec3 d = node(x, b) - node(x, a);
+  const double l = d.norm();
+  // A zero-length spring has no direction; any unit vector keeps the force
+  // finite (its magnitude is then |tension(0)|, pushing the nodes apart).
+  return {l > 0.0 ? Vec3(d / l) : Vec3::UnitX(), l};
+}
+
+}  // namespace
+
+double spring_energy(const BiphasicLaw& law, const VecX& x, int a, int b) {
+  return law.energy((node(x, b) - node(x, a)).norm());
+}
+
+void spring_add_force(const BiphasicLaw& law, const VecX& x, int a, int b, VecX& f) {
+  const Axis s = axis(x, a, b);
+  const Vec3 fb = -law.tension(s.length) * s.u;
+  f.segment<3>(3 * b) += fb;
+  f.segment<3>(3 * a) -= fb;
+}
+
+void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, Triplets& k) {
+  const Axis s = axis(x, a, b);
+  const Mat3 uu = s.u * s.u.transpose();
+  double geometric = s.length > 0.0 ? law.tension(s.length) / s.length : 0.0;
+  if (definite) geometric = std::max(0.0, geometric);
+  const Mat3 h = law.stiffness(s.length) * uu + geometric * (Mat3::Identity() - uu);
+  add_block(k, a, a, h);
+  add_block(k, b, b, h);
+  add_block(k, a, b, -h);
+  add_block(k, b, a, -h);
+}
+
+double damper_rayleigh(double c, const VecX& x, const VecX& v, int a, int b) {
+  const Axis s = axis(x, a, b);
+  const double rate = (node(v, b) - node(v, a)).dot(s.u);
+  return 0.5 * c * rate * rate;
+}
+
+void damper_add_force(double c, const VecX& x, const VecX& v, int a, int b, VecX& f) {
+  const Axis s = axis(x, a, b);
+  const Vec3 fb = -c * (node(v, b) - node(v, a)).dot(s.u) * s.u;
+  f.segment<3>(3 * b) += fb;
+  f.segment<3>(3 * a) -= fb;
+}
+
+void damper_add_jacobian(double c, const VecX& x, int a, int b, Triplets& d) {
+  const Axis s = axis(x, a, b);
+  const Mat3 h = c * s.u * s.u.transpose();
+  add_block(d, a, a, h);
+  add_block(d, b, b, h);
+  add_block(d, a, b, -h);
+  add_block(d, b, a, -h);
+}
+
+}  // namespace lockworm::physics

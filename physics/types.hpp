@@ -1,0 +1,31 @@
+// Shared numeric types for the physics core. Positions and velocities of all
+// nodes are stored as one flat vector [x0 y0 z0 x1 y1 z1 ...] so that forces
+// and Jacobians assemble straight into the sparse system the integrators solve.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/SparseCore>
+#include <vector>
+
+namespace lockworm::physics {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using VecX = Eigen::VectorXd;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Triplet = Eigen::Triplet<double>;
+using Triplets = std::vector<Triplet>;
+
+inline Vec3 node(const VecX& q, int i) { return q.segment<3>(3 * i); }
+
+// Adds a 3x3 block to the triplet list at block position (i, j). Zeros are
+// kept so that the sparsity pattern never changes from step to step and the
+// direct solver analyses it once.
+inline void add_block(Triplets& out, int i, int j, const Mat3& block) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      out.emplace_back(3 * i + r, 3 * j + c, block(r, c));
+}
+
+}  // namespace lockworm::physics

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# One executable per suite; every suite links the libraries built once.
+# LABELS: unit (fast, also run under the sanitizers) or system (whole runs).
+function(lockworm_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main lockworm_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+lockworm_test(test_springs   SOURCES physics/test_springs.cpp   LIBS lockworm_physics LABELS unit)
+lockworm_test(test_fem       SOURCES physics/test_fem.cpp       LIBS lockworm_physics LABELS unit)
+lockworm_test(test_contact   SOURCES physics/test_contact.cpp   LIBS lockworm_physics LABELS unit)
+lockworm_test(test_gait      SOURCES physics/test_gait.cpp      LIBS lockworm_physics LABELS unit)
+lockworm_test(test_body      SOURCES physics/test_body.cpp      LIBS lockworm_physics LABELS unit)
+lockworm_test(test_dynamics  SOURCES physics/test_dynamics.cpp  LIBS lockworm_physics LABELS unit)
+lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_physics LABELS system)

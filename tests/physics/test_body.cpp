@@ -1,0 +1,139 @@
+// The worm's structure: resolution, taper, the 95 named muscles and their
+// mapping onto segments, and the assembled forces against their energy.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "physics/forces.hpp"
+#include "physics/model.hpp"
+#include "physics/sine_driver.hpp"
+
+namespace lp = lockworm::physics;
+
+TEST(Muscles, NinetyFiveRealNamesWithoutMVL24) {
+  const auto& names = lp::muscle_names();
+  ASSERT_EQ(names.size(), 95u);
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), 95u);
+  EXPECT_EQ(names.front(), "MDL01");
+  EXPECT_EQ(names.back(), "MVR24");
+  EXPECT_GE(lp::muscle_index("MVL23"), 0);
+  EXPECT_EQ(lp::muscle_index("MVL24"), -1);
+  EXPECT_EQ(lp::muscle_index("MDX01"), -1);
+  EXPECT_EQ(lp::muscle_quadrant(lp::muscle_index("MVR07")), lp::Quadrant::vr);
+  EXPECT_EQ(lp::muscle_number(lp::muscle_index("MDR13")), 13);
+}
+
+TEST(Muscles, MapCoversEverySegmentAtEveryResolution) {
+  for (int rings : {13, 25, 26, 49, 101, 201}) {
+    const lp::MuscleMap map = lp::make_muscle_map(rings - 1);
+    for (int q = 0; q < 4; ++q)
+      for (int s = 0; s < rings - 1; ++s) {
+        double sum = 0.0;
+        for (const auto& w : map.segment_muscles[static_cast<std::size_t>(q)][static_cast<std::size_t>(s)]) {
+          sum += w.weight;
+          EXPECT_EQ(static_cast<int>(lp::muscle_quadrant(w.muscle)), q);
+        }
+        EXPECT_NEAR(sum, 1.0, 1e-12) << rings << " rings, quadrant " << q << ", segment " << s;
+      }
+    // Activating one muscle activates the part of the body it spans.
+    lp::VecX theta = lp::VecX::Zero(lp::kMuscleCount);
+    theta[lp::muscle_index("MDL12")] = 1.0;
+    double covered = 0.0;
+    for (int s = 0; s < rings - 1; ++s) covered += map.segment_theta(lp::Quadrant::dl, s, theta) / (rings - 1);
+    EXPECT_NEAR(covered, 1.0 / 24.0, 1e-12) << rings << " rings";
+  }
+}
+
+TEST(Body, DefaultWormIsOneMillimetreLongEightyMicronsWideAndTapered) {
+  const lp::Model m = lp::Model::worm(lp::preset_seed2014());
+  EXPECT_EQ(m.node_count(), 100);
+  EXPECT_EQ(m.hexes().size(), 24u);
+  const auto c = lp::ring_centres(m, m.geometry().rest_positions);
+  EXPECT_NEAR((c.front() - c.back()).norm(), 1e-3, 1e-12);
+  const lp::BodyParams b;
+  EXPECT_NEAR(2 * lp::body_radius(b, 0.5), 80e-6, 1e-12);
+  EXPECT_NEAR(lp::body_radius(b, 0.0), b.end_radius_fraction * b.radius, 1e-15);
+  EXPECT_LT(lp::body_radius(b, 0.05), lp::body_radius(b, 0.3));
+  // Mass of a ~1 mm worm: a few micrograms.
+  EXPECT_GT(m.mass().sum() / 3, 1e-9);
+  EXPECT_LT(m.mass().sum() / 3, 1e-8);
+}
+
+TEST(Body, EveryResolutionBuilds) {
+  for (int n : {4, 6, 8, 12})
+    for (int rings : {13, 25, 201}) {
+      lp::ModelParams p;
+      p.body.rings = rings;
+      p.body.nodes_per_ring = n;
+      const lp::Model m = lp::Model::worm(p);
+      const int per_ring = n + (n > 4 ? 1 : 0);
+      EXPECT_EQ(m.node_count(), rings * per_ring);
+      int muscles = 0;
+      for (const auto& s : m.geometry().springs) muscles += s.quadrant != lp::Quadrant::none;
+      // Four quadrants, each with n/4 muscle springs per segment except
+      // nodes on a quadrant boundary (n = 6 has two such nodes).
+      EXPECT_EQ(muscles, (rings - 1) * (n == 6 ? 4 : n)) << n << " nodes x " << rings << " rings";
+    }
+}
+
+TEST(Body, BadParametersAreRejectedByName) {
+  lp::ModelParams p;
+  p.body.rings = 5;
+  try {
+    (void)lp::Model::worm(p);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("body.rings"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("13..201"), std::string::npos);
+  }
+  p = {};
+  p.body.nodes_per_ring = 5;
+  EXPECT_THROW((void)lp::Model::worm(p), std::invalid_argument);
+}
+
+TEST(Body, LyingSideDecidesWhichQuadrantsTouchTheFloor) {
+  const lp::Model m = lp::Model::worm(lp::preset_seed2014());
+  for (auto side : {lp::LyingSide::ventral, lp::LyingSide::left, lp::LyingSide::right}) {
+    const lp::State s = m.initial_state({0.0, 0.0, 0.3, side});
+    // Mid-body ring: which quadrants' nodes are lowest.
+    const auto& ring = m.geometry().rings[12];
+    std::set<lp::Quadrant> low;
+    double zmin = 1.0;
+    for (int k = 0; k < 4; ++k) zmin = std::min(zmin, s.x[3 * ring[static_cast<std::size_t>(k)] + 2]);
+    for (const auto& sp : m.geometry().springs)
+      if (sp.segment == 12 && sp.quadrant != lp::Quadrant::none && s.x[3 * sp.a + 2] < zmin + 1e-9) low.insert(sp.quadrant);
+    const std::set<lp::Quadrant> expected = side == lp::LyingSide::ventral ? std::set{lp::Quadrant::vl, lp::Quadrant::vr}
+                                            : side == lp::LyingSide::left  ? std::set{lp::Quadrant::dl, lp::Quadrant::vl}
+                                                                           : std::set{lp::Quadrant::dr, lp::Quadrant::vr};
+    EXPECT_EQ(low, expected) << lp::to_string(side);
+  }
+}
+
+TEST(Forces, AssembledForceIsMinusGradientOfTotalEnergy) {
+  for (lp::FemMode fem : {lp::FemMode::linear, lp::FemMode::corotational}) {
+    lp::ModelParams p;
+    p.fem = fem;
+    p.body.rings = 13;
+    const lp::Model m = lp::Model::worm(p);
+    lp::VecX x = m.initial_state({}).x;
+    std::mt19937 rng(7);
+    std::normal_distribution<double> n(0.0, 3e-6);
+    for (auto& xi : x) xi += n(rng);
+    lp::SineDriverParams drive;
+    const lp::VecX theta = lp::sine_theta(drive, 0.3);
+    lp::ForceAssembly a;
+    const lp::VecX v = lp::VecX::Zero(x.size());
+    lp::assemble_forces(m, x, v, theta, false, a);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < x.size(); i += 7) {  // a sample of coordinates
+      const double h = 1e-11;
+      lp::VecX xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      const double fd = -(lp::potential_energy(m, xp, theta) - lp::potential_energy(m, xm, theta)) / (2 * h);
+      worst = std::max(worst, std::abs(fd - a.force[i]) / (a.force.cwiseAbs().maxCoeff()));
+    }
+    EXPECT_LT(worst, 1e-5) << lp::to_string(fem);
+  }
+}

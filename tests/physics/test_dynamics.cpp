@@ -1,0 +1,231 @@
+// Integrators and contact in whole steps, against analytic mechanics: energy
+// behaviour of undamped springs, a block on an incline (Coulomb stick and
+// slip), determinism and the divergence guard.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "physics/forces.hpp"
+#include "physics/integrator.hpp"
+#include "physics/sine_driver.hpp"
+
+namespace lp = lockworm::physics;
+
+namespace {
+
+// A chain of point masses joined by linear springs, no floor, no gravity.
+lp::Model spring_chain(lp::IntegratorKind integrator, double dt) {
+  lp::Geometry g;
+  const int n = 6;
+  g.rest_positions = lp::VecX::Zero(3 * n);
+  for (int i = 0; i < n; ++i) g.rest_positions[3 * i] = 1e-3 * i;
+  g.node_mass = lp::VecX::Constant(n, 1e-6);
+  for (int i = 0; i + 1 < n; ++i) g.springs.push_back({i, i + 1, 1e-3, lp::SpringKind::ring, lp::Quadrant::none, -1});
+  lp::ModelParams p;
+  p.ring = {10.0, 10.0, 1.0, 0.0};  // linear, undamped
+  p.fem = lp::FemMode::off;
+  p.floor = false;
+  p.gravity = lp::Vec3::Zero();
+  p.integrator = integrator;
+  p.dt = dt;
+  return lp::Model::from_geometry(std::move(g), p);
+}
+
+double total_energy(const lp::Model& m, const lp::State& s) {
+  return lp::kinetic_energy(m, s.v) + lp::potential_energy(m, s.x, s.theta);
+}
+
+lp::State stretched(const lp::Model& m) {
+  lp::State s = m.make_state(m.geometry().rest_positions);
+  s.x[0] -= 2e-4;
+  s.x[3 * 5 + 1] += 1e-4;
+  return s;
+}
+
+}  // namespace
+
+TEST(Integrators, SymplecticEulerKeepsEnergyBounded) {
+  // omega = sqrt(4 k / m) ~ 6e3 rad/s; dt = 1e-5 s is well inside stability.
+  const lp::Model m = spring_chain(lp::IntegratorKind::symplectic_euler, 1e-5);
+  lp::Stepper stepper(m);
+  lp::State s = stretched(m);
+  const double e0 = total_energy(m, s);
+  double lo = e0, hi = e0;
+  for (int k = 0; k < 200000; ++k) {  // ~200 periods
+    stepper.step(s);
+    const double e = total_energy(m, s);
+    lo = std::min(lo, e);
+    hi = std::max(hi, e);
+  }
+  EXPECT_LT((hi - lo) / e0, 0.05);
+  EXPECT_NEAR(total_energy(m, s), e0, 0.05 * e0);  // no drift
+}
+
+TEST(Integrators, ImplicitEulerNeverAddsEnergy) {
+  for (auto kind : {lp::IntegratorKind::implicit_euler_cholmod, lp::IntegratorKind::implicit_euler_cg}) {
+    for (double dt : {1e-5, 1e-3}) {
+      const lp::Model m = spring_chain(kind, dt);
+      lp::Stepper stepper(m);
+      lp::State s = stretched(m);
+      double previous = total_energy(m, s);
+      const double e0 = previous;
+      for (int k = 0; k < 2000; ++k) {
+        stepper.step(s);
+        const double e = total_energy(m, s);
+        ASSERT_LE(e, previous * (1 + 1e-9) + 1e-18) << lp::to_string(kind) << " dt " << dt << " step " << k;
+        previous = e;
+      }
+      EXPECT_LT(previous, e0);  // and it does dissipate (numerical damping)
+    }
+  }
+}
+
+TEST(Integrators, ConjugateGradientMatchesCholmod) {
+  lp::ModelParams p;
+  p.body.rings = 13;
+  lp::State a, b;
+  for (auto kind : {lp::IntegratorKind::implicit_euler_cholmod, lp::IntegratorKind::implicit_euler_cg}) {
+    p.integrator = kind;
+    const lp::Model m = lp::Model::worm(p);
+    lp::Stepper stepper(m);
+    lp::State s = m.initial_state({});
+    lp::SineDriverParams drive;
+    for (int k = 0; k < 200; ++k) {
+      s.theta = lp::sine_theta(drive, s.time);
+      stepper.step(s);
+    }
+    (kind == lp::IntegratorKind::implicit_euler_cg ? b : a) = s;
+  }
+  EXPECT_LT((a.x - b.x).cwiseAbs().maxCoeff(), 1e-9);  // m, after 0.2 s of crawling
+}
+
+namespace {
+
+// A stiff cube of 8 nodes (all 28 pairs joined) resting on the floor, with
+// gravity tilted by alpha: the same as a block on an incline.
+lp::Model incline_block(double alpha, double mu) {
+  lp::Geometry g;
+  const double side = 1e-3;
+  g.rest_positions.resize(24);
+  for (int i = 0; i < 8; ++i)
+    g.rest_positions.segment<3>(3 * i) = lp::Vec3((i & 1) * side, ((i >> 1) & 1) * side, ((i >> 2) & 1) * side);
+  g.node_mass = lp::VecX::Constant(8, 1e-4);
+  for (int i = 0; i < 8; ++i)
+    for (int j = i + 1; j < 8; ++j) {
+      const double l = (g.rest_positions.segment<3>(3 * i) - g.rest_positions.segment<3>(3 * j)).norm();
+      g.springs.push_back({i, j, l, lp::SpringKind::ring, lp::Quadrant::none, -1});
+    }
+  lp::ModelParams p;
+  p.ring = {1e4, 1e4, 1.0, 1.0};
+  p.fem = lp::FemMode::off;
+  p.gravity = 9.81 * lp::Vec3(std::sin(alpha), 0.0, -std::cos(alpha));
+  p.mu_along = mu;
+  p.mu_across = mu;
+  p.contact_iterations = 500;
+  p.contact_tolerance = 1e-12;
+  p.dt = 1e-3;
+  p.max_distance = 100.0;  // it slides a long way in 0.6 s
+  return lp::Model::from_geometry(std::move(g), p);
+}
+
+struct InclineRun {
+  double acceleration = 0.0;  // measured down-slope
+  double lowest = 0.0;        // lowest z over the run
+  double most_negative_normal = 0.0;
+};
+
+InclineRun run_incline(double alpha, double mu) {
+  const lp::Model m = incline_block(alpha, mu);
+  lp::Stepper stepper(m);
+  lp::State s = m.make_state(m.geometry().rest_positions);
+  InclineRun r;
+  auto centroid_vx = [&] {
+    double v = 0;
+    for (int i = 0; i < 8; ++i) v += s.v[3 * i] / 8;
+    return v;
+  };
+  double v1 = 0.0, t1 = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    stepper.step(s);
+    if (k == 99) {
+      v1 = centroid_vx();
+      t1 = s.time;
+    }
+    for (int i = 0; i < 8; ++i) r.lowest = std::min(r.lowest, s.x[3 * i + 2]);
+    for (std::size_t c = 0; c < s.contact_nodes.size(); ++c)
+      r.most_negative_normal = std::min(r.most_negative_normal, s.contact_impulse[3 * static_cast<Eigen::Index>(c)]);
+  }
+  r.acceleration = (centroid_vx() - v1) / (s.time - t1);
+  return r;
+}
+
+}  // namespace
+
+TEST(Contact, BlockOnInclineSticksBelowFrictionAngle) {
+  const double mu = 0.5;
+  for (double deg : {5.0, 20.0, 26.0}) {  // tan 26 deg = 0.488 < 0.5
+    const InclineRun r = run_incline(deg * std::numbers::pi / 180, mu);
+    EXPECT_NEAR(r.acceleration, 0.0, 1e-3 * 9.81) << deg << " deg";
+    EXPECT_GT(r.lowest, -1e-9) << "penetration at " << deg << " deg";
+    EXPECT_GE(r.most_negative_normal, 0.0);
+  }
+}
+
+TEST(Contact, BlockOnInclineSlidesWithCoulombAcceleration) {
+  const double mu = 0.5;
+  for (double deg : {30.0, 45.0, 60.0}) {
+    const double a = deg * std::numbers::pi / 180;
+    const double expected = 9.81 * (std::sin(a) - mu * std::cos(a));
+    const InclineRun r = run_incline(a, mu);
+    EXPECT_NEAR(r.acceleration, expected, 0.02 * expected) << deg << " deg";
+    EXPECT_GT(r.lowest, -1e-9) << "penetration at " << deg << " deg";
+    EXPECT_GE(r.most_negative_normal, 0.0);
+  }
+}
+
+TEST(Determinism, TwoRunsGiveBitIdenticalStates) {
+  for (auto kind : {lp::IntegratorKind::implicit_euler_cholmod, lp::IntegratorKind::implicit_euler_cg}) {
+    lp::ModelParams p;
+    p.integrator = kind;
+    const lp::Model m = lp::Model::worm(p);
+    lp::SineDriverParams drive;
+    auto run = [&] {
+      lp::Stepper stepper(m);
+      lp::State s = m.initial_state({0.0, 0.0, 0.7, lp::LyingSide::ventral});
+      for (int k = 0; k < 200; ++k) {
+        s.theta = lp::sine_theta(drive, s.time);
+        stepper.step(s);
+      }
+      return s;
+    };
+    const lp::State a = run(), b = run();
+    ASSERT_EQ(a.x.size(), b.x.size());
+    EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), sizeof(double) * static_cast<std::size_t>(a.x.size())), 0);
+    EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), sizeof(double) * static_cast<std::size_t>(a.v.size())), 0);
+  }
+}
+
+TEST(DivergenceGuard, StopsAnUnstableRunNamingStepTimeAndNode) {
+  // Symplectic Euler at 1 ms on the worm is far outside its stability limit.
+  lp::ModelParams p;
+  p.integrator = lp::IntegratorKind::symplectic_euler;
+  const lp::Model m = lp::Model::worm(p);
+  lp::Stepper stepper(m);
+  lp::State s = m.initial_state({});
+  lp::SineDriverParams drive;
+  try {
+    for (int k = 0; k < 100000; ++k) {
+      s.theta = lp::sine_theta(drive, s.time);
+      stepper.step(s);
+    }
+    FAIL() << "expected divergence";
+  } catch (const lp::DivergenceError& e) {
+    EXPECT_GT(e.step, 0);
+    EXPECT_GE(e.node, 0);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("step " + std::to_string(e.step)), std::string::npos) << what;
+    EXPECT_NE(what.find("node"), std::string::npos) << what;
+  }
+}
