@@ -91,9 +91,10 @@ void Stepper::step(State& s) {
     for (const Triplet& t : w.forces.stiffness) w.system.emplace_back(t.row(), t.col(), dt * dt * t.value());
     w.matrix.resize(dofs, dofs);
     w.matrix.setFromTriplets(w.system.begin(), w.system.end());
-    SparseMatrix k(dofs, dofs);
-    k.setFromTriplets(w.forces.stiffness.begin(), w.forces.stiffness.end());
-    const VecX rhs = dt * (w.forces.force - dt * (k * s.v));
+    // K v straight from the triplets: building K as a matrix costs more.
+    VecX kv = VecX::Zero(dofs);
+    for (const Triplet& t : w.forces.stiffness) kv[t.row()] += t.value() * s.v[t.col()];
+    const VecX rhs = dt * (w.forces.force - dt * kv);
     if (direct) {
       if (!w.analysed) {
         w.cholmod.analyzePattern(w.matrix);

@@ -16,3 +16,7 @@ lockworm_test(test_gait      SOURCES physics/test_gait.cpp      LIBS lockworm_ph
 lockworm_test(test_body      SOURCES physics/test_body.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_dynamics  SOURCES physics/test_dynamics.cpp  LIBS lockworm_physics LABELS unit)
 lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_physics LABELS system)
+
+# The command-line program end to end (also under the sanitizers).
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(cli PROPERTIES LABELS "unit")

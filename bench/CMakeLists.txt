@@ -1,0 +1,6 @@
+# Google Benchmark programs: `make bench` runs build/bin/lockworm-bench.
+# Results and how to read them: docs/performance.md.
+find_package(benchmark REQUIRED)
+
+add_executable(lockworm-bench physics_bench.cpp)
+target_link_libraries(lockworm-bench PRIVATE lockworm_physics benchmark::benchmark lockworm_warnings)
