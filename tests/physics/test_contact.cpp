@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -386,8 +385,6 @@ TEST(ContactNcp, CoupledFrictionSatisfiesAllConditions) {
   const NcpResult r = solve(pr, st);
   ASSERT_TRUE(r.converged) << "residual " << r.residual;
   const ConditionCounts n = check_ncp_conditions(pr, r.impulse);
-  std::printf("separated %d, stick %d, slip %d after %d sweeps\n", n.separated, n.stick, n.slip,
-              r.iterations);
   // The data must exercise every branch of the law.
   EXPECT_GT(n.separated, 0);
   EXPECT_GT(n.stick, 0);
