@@ -39,7 +39,7 @@ using lockworm::physics::Stepper;
 
 constexpr int kDefaultRings = 25;
 constexpr double kImplicitDt = 1.0e-3;      // s, the preset's step
-constexpr double kSymplecticDt = 1.0e-6;    // s
+constexpr double kSymplecticDt = 1.0e-6;    // s; explicit stepping is unstable at 1 ms
 constexpr double kDefaultWarmup = 0.5;      // s of simulated time
 constexpr double kSweepWarmup = 0.1;        // s; contacts are established after a few steps
 
