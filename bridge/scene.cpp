@@ -1,5 +1,6 @@
 #include "bridge/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
