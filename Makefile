@@ -17,7 +17,6 @@ build: deps
 demo: build
 	rm -rf $(DEMO_OUT)
 	build/bin/lockworm run $(DEMO_SCENE) --out $(DEMO_OUT)
-	@echo "demo results: $(DEMO_OUT)/summary.json and $(DEMO_OUT)/trajectory.csv"
 
 # The whole suite: the optimised build, then the unit tests again under
 # AddressSanitizer and UndefinedBehaviorSanitizer.
