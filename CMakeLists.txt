@@ -17,6 +17,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(verilator REQUIRED)
 include(cmake/cholmod.cmake)
 
 # Warnings for project targets only; Eigen and the system headers stay quiet.
@@ -29,6 +30,8 @@ if(LOCKWORM_SANITIZE)
 endif()
 
 enable_testing()
+add_subdirectory(hls)
+add_subdirectory(rtl)
 add_subdirectory(physics)
 add_subdirectory(bridge)
 add_subdirectory(cli)

@@ -20,3 +20,16 @@ lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_ph
 # The command-line program end to end (also under the sanitizers).
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli PROPERTIES LABELS "unit")
+
+# The neural engine: formats, HLS vs RTL equivalence, the connectome.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fpga/CMakeLists.txt)
+  add_subdirectory(fpga)
+endif()
+
+add_library(lockworm_test_support STATIC neural/random_engine.cpp)
+target_include_directories(lockworm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lockworm_test_support PUBLIC lockworm_hls PRIVATE lockworm_warnings)
+
+lockworm_test(test_formats SOURCES neural/test_formats.cpp LIBS lockworm_hls LABELS unit)
+target_compile_definitions(test_formats PRIVATE LOCKWORM_RTL_DIR="${LOCKWORM_RTL_DIR}")
+lockworm_test(test_engine  SOURCES neural/test_engine.cpp  LIBS lockworm_rtl lockworm_test_support LABELS unit)

@@ -1,0 +1,60 @@
+// The RTL neural engine (the Verilator model of rtl/lw_engine.sv) behind the
+// same HostPort interface as the HLS kernel: every access is a real bus
+// cycle on the model's host port, and step() clocks it until done rises.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "hls/lw_host_port.hpp"
+
+class VerilatedContext;
+class VerilatedFstC;
+class Vlw_engine;
+
+namespace lockworm::neural {
+
+// Thrown when the engine does not raise done within the cycle budget.
+struct EngineHangError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct RtlOptions {
+  // Verilator's +verilator+rand+reset+N: 0 = zeros, 1 = ones, 2 = random
+  // initial values for every register and memory bit the RTL does not reset.
+  int rand_reset = 0;
+  int seed = 1;
+  std::string trace_fst;   // empty: no waveform
+  // Cycles step() waits for done before it gives up; 0 = the worst case the
+  // cycle formula allows at full capacity.
+  uint64_t cycle_budget = 0;
+};
+
+class RtlHostPort final : public hls::HostPort {
+ public:
+  explicit RtlHostPort(const RtlOptions& options = {});
+  ~RtlHostPort() override;
+  RtlHostPort(const RtlHostPort&) = delete;
+  RtlHostPort& operator=(const RtlHostPort&) = delete;
+
+  void write(uint32_t addr, uint32_t data) override;
+  uint32_t read(uint32_t addr) override;
+  uint32_t step() override;
+
+  uint64_t cycles() const { return cycles_; }  // clock cycles simulated since construction
+  uint64_t steps() const { return steps_; }
+
+ private:
+  void tick();
+
+  std::unique_ptr<VerilatedContext> context_;
+  std::unique_ptr<Vlw_engine> top_;
+  std::unique_ptr<VerilatedFstC> trace_;
+  uint64_t cycles_ = 0;
+  uint64_t steps_ = 0;
+  uint64_t budget_ = 0;
+};
+
+}  // namespace lockworm::neural

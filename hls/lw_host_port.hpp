@@ -1,0 +1,63 @@
+// The engine's host port as seen from software: the interface every neural
+// engine implementation offers (the Verilator model of the RTL, and the HLS
+// kernel behind a C++ model of the same register map), the cycle formula,
+// and the list of writes that configures an engine. Host-side code, not part
+// of the synthesisable kernel.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "hls/lw_engine.hpp"
+
+namespace lockworm::hls {
+
+class HostPort {
+ public:
+  virtual ~HostPort() = default;
+  virtual void write(uint32_t addr, uint32_t data) = 0;
+  virtual uint32_t read(uint32_t addr) = 0;
+  // Pulses start and returns once done rises; the result is the number of
+  // cycles the engine was busy (for the HLS model: the documented formula).
+  virtual uint32_t step() = 0;
+};
+
+// Entries one step visits: the pointer walk over the row ends.
+int entries_visited(const EngineConfig& config);
+
+// Busy cycles of one step: 15 per neuron, 11 per muscle, one per entry
+// visited, and 3 (docs/neural-engine.md derives it state by state).
+uint32_t step_cycles(int neurons, int muscles, int entries);
+uint32_t step_cycles(const EngineConfig& config);
+
+// Every host write that loads `config` and the state `state`, in address
+// order: registers, then each memory region.
+std::vector<std::pair<uint32_t, uint32_t>> configuration_writes(const EngineConfig& config,
+                                                                const EngineState& state);
+void load(HostPort& port, const EngineConfig& config, const EngineState& state);
+
+// The HLS kernel behind the register map, with the RTL's access rules:
+// out-of-range offsets are ignored (writes) or read as 0, and set the
+// sticky access-error bit.
+class HlsHostPort final : public HostPort {
+ public:
+  HlsHostPort();
+  void write(uint32_t addr, uint32_t data) override;
+  uint32_t read(uint32_t addr) override;
+  uint32_t step() override;
+
+  const EngineConfig& config() const { return *config_; }
+  const EngineState& state() const { return *state_; }
+
+ private:
+  std::unique_ptr<EngineConfig> config_;
+  std::unique_ptr<EngineState> state_;
+  bool done_ = false;
+  bool error_ = false;
+  uint32_t cycles_ = 0;
+  uint32_t steps_ = 0;
+};
+
+}  // namespace lockworm::hls

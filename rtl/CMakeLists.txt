@@ -1,0 +1,18 @@
+# The RTL: source lists for Verilator (bridge/), Icarus and yosys (tests/,
+# rtl/fpga/), and the lint check.
+set(LOCKWORM_RTL_DIR ${CMAKE_CURRENT_SOURCE_DIR} PARENT_SCOPE)
+set(LOCKWORM_RTL_CORE_SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/lw_engine.sv
+    ${CMAKE_CURRENT_SOURCE_DIR}/lw_ram_1r1w.sv
+    ${CMAKE_CURRENT_SOURCE_DIR}/lw_spram.sv)
+set(LOCKWORM_RTL_CORE_SOURCES ${LOCKWORM_RTL_CORE_SOURCES} PARENT_SCOPE)
+set(LOCKWORM_RTL_LINT_CONFIG ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt PARENT_SCOPE)
+
+find_program(VERILATOR_BIN verilator REQUIRED)
+add_test(NAME rtl_lint
+         COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module lw_engine
+                 ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt ${LOCKWORM_RTL_CORE_SOURCES})
+set_tests_properties(rtl_lint PROPERTIES LABELS "unit")
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fpga/CMakeLists.txt)
+  add_subdirectory(fpga)
+endif()

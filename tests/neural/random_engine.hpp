@@ -1,0 +1,34 @@
+// Random engine images for the equivalence tests: fixed-point values drawn
+// so that every format's extremes, saturating sums, reserved entry kinds and
+// out-of-order row ends all occur.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "hls/lw_host_port.hpp"
+
+namespace lockworm::test {
+
+struct RandomSpec {
+  int neurons = 8;
+  int entries = 32;         // neuron entries
+  int muscles = 4;
+  int muscle_entries = 8;
+  double extreme_fraction = 0.1;  // share of values taken at a format limit
+};
+
+void random_engine(std::mt19937_64& rng, const RandomSpec& spec, hls::EngineConfig& config,
+                   hls::EngineState& state);
+
+// Host writes of new external inputs for one step: a random subset of the
+// neurons, including saturated values.
+std::vector<std::pair<uint32_t, uint32_t>> random_inputs(std::mt19937_64& rng, int neurons,
+                                                         double extreme_fraction);
+
+// Every output the host can read after a step: V and latch of each neuron,
+// theta of each muscle, and the cycle and step registers.
+std::vector<uint32_t> read_outputs(hls::HostPort& port, int neurons, int muscles);
+
+}  // namespace lockworm::test

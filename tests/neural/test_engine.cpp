@@ -1,0 +1,179 @@
+// The RTL engine (Verilator) against its HLS twin, bit for bit: random
+// networks from 1 neuron to full capacity with every format's extremes, the
+// cycle formula on every step, the host port's access rules, and
+// X-robustness under Verilator's three reset policies.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "bridge/rtl_host_port.hpp"
+#include "tests/neural/random_engine.hpp"
+
+namespace lockworm {
+namespace {
+
+using hls::address;
+
+struct Case {
+  const char* name;
+  test::RandomSpec spec;
+  int steps;
+  uint64_t seed;
+};
+
+void expect_equivalent(const Case& c, const neural::RtlOptions& rtl_options = {}) {
+  std::mt19937_64 rng(c.seed);
+  auto config = std::make_unique<hls::EngineConfig>();
+  auto state = std::make_unique<hls::EngineState>();
+  test::random_engine(rng, c.spec, *config, *state);
+  hls::HlsHostPort golden;
+  neural::RtlHostPort rtl(rtl_options);
+  hls::load(golden, *config, *state);
+  hls::load(rtl, *config, *state);
+  const uint32_t formula = hls::step_cycles(*config);
+  for (int step = 0; step < c.steps; ++step) {
+    for (const auto& [addr, data] : test::random_inputs(rng, c.spec.neurons, c.spec.extreme_fraction)) {
+      golden.write(addr, data);
+      rtl.write(addr, data);
+    }
+    EXPECT_EQ(golden.step(), formula);
+    ASSERT_EQ(rtl.step(), formula) << c.name << ": cycles at step " << step;
+    const auto want = test::read_outputs(golden, c.spec.neurons, c.spec.muscles);
+    const auto got = test::read_outputs(rtl, c.spec.neurons, c.spec.muscles);
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i)
+      ASSERT_EQ(got[i], want[i]) << c.name << ": output word " << i << " at step " << step;
+  }
+}
+
+const Case kCases[] = {
+    {"one neuron, no entries", {1, 0, 0, 0, 0.1}, 20, 1},
+    {"one neuron, self entries", {1, 5, 1, 2, 0.2}, 20, 2},
+    {"small", {7, 40, 3, 9, 0.1}, 40, 3},
+    {"saturating", {16, 300, 8, 40, 0.6}, 30, 4},
+    {"medium", {100, 2000, 40, 200, 0.05}, 20, 5},
+    {"motor-circuit sized", {80, 600, 95, 200, 0.02}, 30, 6},
+};
+
+TEST(EngineEquivalence, RandomNetworksMatchBitForBit) {
+  for (const Case& c : kCases) expect_equivalent(c);
+}
+
+TEST(EngineEquivalence, FullCapacity) {
+  const Case c{"capacity", {hls::kMaxNeurons, hls::kMaxEntries - 1000, hls::kMaxMuscles, 1000, 0.05}, 4, 7};
+  expect_equivalent(c);
+}
+
+TEST(EngineEquivalence, ManySeeds) {
+  for (uint64_t seed = 100; seed < 140; ++seed) {
+    std::mt19937_64 pick(seed);
+    const int n = std::uniform_int_distribution<int>(1, 40)(pick);
+    const int e = std::uniform_int_distribution<int>(0, 200)(pick);
+    const int m = std::uniform_int_distribution<int>(0, 12)(pick);
+    const int me = std::uniform_int_distribution<int>(0, 30)(pick);
+    expect_equivalent({"seeded", {n, e, m, m > 0 ? me : 0, 0.15}, 10, seed});
+    if (HasFatalFailure()) return;
+  }
+}
+
+// The same vectors under +verilator+rand+reset+0, +1 and +2 (and two seeds
+// of the random policy): no output may depend on an unreset bit.
+TEST(EngineEquivalence, XRobustUnderAllResetPolicies) {
+  const Case c{"x-robust", {30, 400, 20, 60, 0.1}, 15, 11};
+  for (int policy : {0, 1, 2}) {
+    for (int seed : {1, 7}) {
+      SCOPED_TRACE("rand_reset " + std::to_string(policy) + " seed " + std::to_string(seed));
+      neural::RtlOptions options;
+      options.rand_reset = policy;
+      options.seed = seed;
+      expect_equivalent(c, options);
+      if (HasFatalFailure()) return;
+      if (policy != 2) break;
+    }
+  }
+}
+
+TEST(EngineHostPort, IdentityCapacitiesAndAccessErrors) {
+  neural::RtlHostPort rtl;
+  hls::HlsHostPort golden;
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegId)), hls::kIdValue);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegMaxNeurons)), uint32_t(hls::kMaxNeurons));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegMaxEntries)), uint32_t(hls::kMaxEntries));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegMaxMuscles)), uint32_t(hls::kMaxMuscles));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
+    // Past a region's depth: ignored, read as zero, sticky error until cleared.
+    port->write(address(hls::kRegionTheta, hls::kMaxMuscles), 5);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusAccessError);
+    EXPECT_EQ(port->read(address(hls::kRegionSigmoid, hls::kSigmoidSize)), 0u);
+    EXPECT_EQ(port->read(address(13, 0)), 0u);
+    port->write(address(hls::kRegionReg, hls::kRegStatus), hls::kStatusAccessError);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
+    // Field widths: what is stored is what the formats hold.
+    port->write(address(hls::kRegionRowEnd, 3), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionRowEnd, 3)), 0x7FFFu);
+    port->write(address(hls::kRegionV, 3), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionV, 3)), 0x1FFFFu);
+    port->write(address(hls::kRegionReg, hls::kRegNNeurons), 0xFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegNNeurons)), 0x3FFu);
+    port->write(address(hls::kRegionReg, hls::kRegNNeurons), 0);
+    // An empty engine still steps, in the formula's constant cycles.
+    EXPECT_EQ(port->step(), hls::step_cycles(0, 0, 0));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusDone);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegSteps)), 1u);
+  }
+}
+
+// Comparisons exactly at their thresholds, which random values rarely hit:
+// the bistable latch at V == on and V == off, and theta clamped from -1 LSB.
+TEST(EngineEquivalence, ThresholdBoundaries) {
+  auto c = std::make_unique<hls::EngineConfig>();
+  auto s = std::make_unique<hls::EngineState>();
+  c->n_neurons = 3;
+  c->n_muscles = 1;
+  for (int i = 0; i < 3; ++i) c->type[i] = 1;
+  c->type[2] = 0;
+  // Leak gain 0 and no inputs: V stays where it is.
+  s->v[0] = 1000, c->v_on[0] = 1000, c->v_off[0] = -1000, s->on[0] = 0;  // must switch on
+  s->v[1] = -1000, c->v_on[1] = 1000, c->v_off[1] = -1000, s->on[1] = 1; // must switch off
+  for (int i = 0; i < hls::kSigmoidSize; ++i) c->sigmoid[i] = hls::kKOne;
+  c->row_end[0] = c->row_end[1] = c->row_end[2] = 0;
+  c->entry[0] = hls::make_entry(hls::kKindExc, 2, -1);  // drive = round(-1 * 1.0) = -1 LSB
+  c->muscle_row_end[0] = 1;
+  c->muscle_alpha = hls::kKOne;
+  c->theta_max = 100;
+  s->theta[0] = 0;
+  hls::HlsHostPort golden;
+  neural::RtlHostPort rtl;
+  hls::load(golden, *c, *s);
+  hls::load(rtl, *c, *s);
+  golden.step();
+  rtl.step();
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    EXPECT_EQ(port->read(address(hls::kRegionV, 0)), (1u << 16) | 1000u);
+    EXPECT_EQ(port->read(address(hls::kRegionV, 1)), static_cast<uint16_t>(-1000));
+    EXPECT_EQ(port->read(address(hls::kRegionTheta, 0)), 0u);
+  }
+}
+
+// Neuron and muscle counts above capacity clamp to it, in both twins.
+TEST(EngineHostPort, OversizedCountsClamp) {
+  std::mt19937_64 rng(21);
+  auto config = std::make_unique<hls::EngineConfig>();
+  auto state = std::make_unique<hls::EngineState>();
+  test::random_engine(rng, {hls::kMaxNeurons, 64, 2, 4, 0.0}, *config, *state);
+  hls::HlsHostPort golden;
+  neural::RtlHostPort rtl;
+  hls::load(golden, *config, *state);
+  hls::load(rtl, *config, *state);
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    port->write(address(hls::kRegionReg, hls::kRegNNeurons), 1000);
+    port->write(address(hls::kRegionReg, hls::kRegNMuscles), 255);
+  }
+  const uint32_t c1 = rtl.step();
+  EXPECT_EQ(c1, golden.step());
+  EXPECT_EQ(test::read_outputs(rtl, hls::kMaxNeurons, 2), test::read_outputs(golden, hls::kMaxNeurons, 2));
+}
+
+}  // namespace
+}  // namespace lockworm

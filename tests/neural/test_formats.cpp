@@ -1,0 +1,90 @@
+// The fixed-point table exists twice, as rtl/lw_formats.svh and
+// hls/lw_formats.hpp; this test reads the RTL half and checks every value
+// against the C++ half, so the two cannot drift apart. Also checks the
+// saturating primitives against plain wide arithmetic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+
+#include "hls/lw_formats.hpp"
+
+namespace lockworm::hls {
+namespace {
+
+std::map<std::string, long long> read_svh(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  const std::regex line(R"(^\s*localparam\s+int\s+(\w+)\s*=\s*(32'h)?([0-9A-Fa-f_]+)\s*;)");
+  std::map<std::string, long long> out;
+  std::string text;
+  while (std::getline(in, text)) {
+    std::smatch m;
+    if (!std::regex_search(text, m, line)) continue;
+    std::string digits = m[3];
+    std::erase(digits, '_');
+    out[m[1]] = std::stoll(digits, nullptr, m[2].matched ? 16 : 10);
+  }
+  return out;
+}
+
+TEST(Formats, RtlTableMatchesCpp) {
+  const auto rtl = read_svh(LOCKWORM_RTL_DIR "/lw_formats.svh");
+  const std::map<std::string, long long> cpp = {
+      {"LwVWidth", kVWidth}, {"LwVFrac", kVFrac}, {"LwKWidth", kKWidth}, {"LwKFrac", kKFrac},
+      {"LwSWidth", kSWidth}, {"LwPWidth", kPWidth}, {"LwSigBits", kSigBits},
+      {"LwMaxNeurons", kMaxNeurons}, {"LwMaxEntries", kMaxEntries}, {"LwMaxMuscles", kMaxMuscles},
+      {"LwIndexBits", kIndexBits}, {"LwKindExc", kKindExc}, {"LwKindInh", kKindInh}, {"LwKindGap", kKindGap},
+      {"LwAddrWidth", kAddrWidth},
+      {"LwRegionReg", kRegionReg}, {"LwRegionV", kRegionV}, {"LwRegionIExt", kRegionIExt},
+      {"LwRegionKLeak", kRegionKLeak}, {"LwRegionELeak", kRegionELeak}, {"LwRegionRowEnd", kRegionRowEnd},
+      {"LwRegionType", kRegionType}, {"LwRegionVOn", kRegionVOn}, {"LwRegionVOff", kRegionVOff},
+      {"LwRegionSigmoid", kRegionSigmoid}, {"LwRegionEntry", kRegionEntry}, {"LwRegionTheta", kRegionTheta},
+      {"LwRegionMRowEnd", kRegionMRowEnd},
+      {"LwRegId", kRegId}, {"LwRegCtrl", kRegCtrl}, {"LwRegStatus", kRegStatus}, {"LwRegNNeurons", kRegNNeurons},
+      {"LwRegNMuscles", kRegNMuscles}, {"LwRegEExc", kRegEExc}, {"LwRegEInh", kRegEInh},
+      {"LwRegMAlpha", kRegMAlpha}, {"LwRegThetaMax", kRegThetaMax}, {"LwRegCycles", kRegCycles},
+      {"LwRegSteps", kRegSteps}, {"LwRegMaxNeurons", kRegMaxNeurons}, {"LwRegMaxEntries", kRegMaxEntries},
+      {"LwRegMaxMuscles", kRegMaxMuscles}, {"LwIdValue", kIdValue},
+  };
+  EXPECT_EQ(rtl.size(), cpp.size()) << "the two tables name different sets of constants";
+  for (const auto& [name, value] : cpp) {
+    const auto it = rtl.find(name);
+    ASSERT_NE(it, rtl.end()) << name << " missing from lw_formats.svh";
+    EXPECT_EQ(it->second, value) << name;
+  }
+  EXPECT_EQ(kAddrWidth, kRegionShift + 4);
+}
+
+TEST(Formats, SaturateNeverWraps) {
+  EXPECT_EQ(saturate(40000, 16), 32767);
+  EXPECT_EQ(saturate(-40000, 16), -32768);
+  EXPECT_EQ(saturate(12345, 16), 12345);
+  EXPECT_EQ(saturate(int64_t{1} << 40, 32), 2147483647);
+  EXPECT_EQ(saturate(-(int64_t{1} << 40), 32), -2147483648LL);
+}
+
+TEST(Formats, RoundShiftIsNearestTiesUp) {
+  for (int64_t x = -100000; x <= 100000; x += 7) {
+    const int64_t want = static_cast<int64_t>(std::floor(static_cast<double>(x) / 16384.0 + 0.5));
+    ASSERT_EQ(round_shift(x, 14), want) << x;
+  }
+}
+
+TEST(Formats, EntryFieldsAndSigmoidIndex) {
+  const uint32_t e = make_entry(kKindGap, 511, -3);
+  EXPECT_EQ(entry_kind(e), kKindGap);
+  EXPECT_EQ(entry_index(e), 511);
+  EXPECT_EQ(entry_weight(e), -3);
+  EXPECT_EQ(sigmoid_index(-32768), 0);
+  EXPECT_EQ(sigmoid_index(-1), 127);
+  EXPECT_EQ(sigmoid_index(0), 128);
+  EXPECT_EQ(sigmoid_index(32767), 255);
+  EXPECT_EQ(sigmoid_index(256 * 5 + 7), 133);  // 5.03 mV -> the bin of [5, 6) mV
+}
+
+}  // namespace
+}  // namespace lockworm::hls
