@@ -2,5 +2,6 @@
 # Results and how to read them: docs/performance.md.
 find_package(benchmark REQUIRED)
 
-add_executable(lockworm-bench physics_bench.cpp)
-target_link_libraries(lockworm-bench PRIVATE lockworm_physics benchmark::benchmark lockworm_warnings)
+add_executable(lockworm-bench physics_bench.cpp neural_bench.cpp)
+target_link_libraries(lockworm-bench PRIVATE lockworm_physics lockworm_rtl lockworm_test_support
+                      benchmark::benchmark lockworm_warnings)

@@ -33,3 +33,7 @@ target_link_libraries(lockworm_test_support PUBLIC lockworm_hls PRIVATE lockworm
 lockworm_test(test_formats SOURCES neural/test_formats.cpp LIBS lockworm_hls LABELS unit)
 target_compile_definitions(test_formats PRIVATE LOCKWORM_RTL_DIR="${LOCKWORM_RTL_DIR}")
 lockworm_test(test_engine  SOURCES neural/test_engine.cpp  LIBS lockworm_rtl lockworm_test_support LABELS unit)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rtl/CMakeLists.txt)
+  add_subdirectory(rtl)
+endif()
+lockworm_test(test_network SOURCES neural/test_network.cpp LIBS lockworm_neural LABELS unit)

@@ -4,6 +4,7 @@
 // X-robustness under Verilator's three reset policies.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <random>
 
 #include "bridge/rtl_host_port.hpp"
@@ -122,6 +123,19 @@ TEST(EngineHostPort, IdentityCapacitiesAndAccessErrors) {
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusDone);
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegSteps)), 1u);
   }
+}
+
+// Tracing is observation only: the same vectors with an FST waveform give the
+// same outputs, and the file holds the run.
+TEST(EngineEquivalence, FstTraceDoesNotChangeResults) {
+  const auto path = std::filesystem::temp_directory_path() / "lockworm_test_engine.fst";
+  std::filesystem::remove(path);
+  neural::RtlOptions options;
+  options.trace_fst = path.string();
+  expect_equivalent({"traced", {12, 80, 4, 10, 0.1}, 5, 31}, options);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  std::filesystem::remove(path);
 }
 
 // Comparisons exactly at their thresholds, which random values rarely hit:
