@@ -22,7 +22,7 @@ add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_F
 set_tests_properties(cli PROPERTIES LABELS "unit")
 
 # The neural engine: formats, HLS vs RTL equivalence, the connectome.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fpga/CMakeLists.txt)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fpga/CMakeLists.txt AND NOT LOCKWORM_WIP_SKIP_FPGA)
   add_subdirectory(fpga)
 endif()
 
@@ -37,3 +37,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rtl/CMakeLists.txt)
   add_subdirectory(rtl)
 endif()
 lockworm_test(test_network SOURCES neural/test_network.cpp LIBS lockworm_neural LABELS unit)
+lockworm_test(test_connectome SOURCES neural/test_connectome.cpp LIBS lockworm_neural lockworm_physics LABELS unit)
+lockworm_test(test_engine_connectome SOURCES neural/test_engine_connectome.cpp
+              LIBS lockworm_neural lockworm_rtl LABELS system)
