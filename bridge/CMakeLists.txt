@@ -25,6 +25,11 @@ verilate(lockworm_rtl_model
   TRACE_FST
   INCLUDE_DIRS ${LOCKWORM_RTL_DIR}
   VERILATOR_ARGS -Wall --no-timing --x-assign unique --x-initial unique -O3)
+if(LOCKWORM_SANITIZE)
+  # Verilator's bundled FST writer (gtkwave/fstapi.c) stores through
+  # unaligned pointers by design; that is not our code to fix.
+  target_compile_options(lockworm_rtl_model PRIVATE -fno-sanitize=alignment)
+endif()
 
 # The host-port driver of that model (the `rtl` backend's core).
 add_library(lockworm_rtl STATIC rtl_host_port.cpp)

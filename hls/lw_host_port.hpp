@@ -27,7 +27,7 @@ class HostPort {
 // Entries one step visits: the pointer walk over the row ends.
 int entries_visited(const EngineConfig& config);
 
-// Busy cycles of one step: 15 per neuron, 11 per muscle, one per entry
+// Busy cycles of one step: 17 per neuron, 12 per muscle, one per entry
 // visited, and 3 (docs/neural-engine.md derives it state by state).
 uint32_t step_cycles(int neurons, int muscles, int entries);
 uint32_t step_cycles(const EngineConfig& config);

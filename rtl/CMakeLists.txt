@@ -13,6 +13,4 @@ add_test(NAME rtl_lint
          COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module lw_engine -I${CMAKE_CURRENT_SOURCE_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt ${LOCKWORM_RTL_CORE_SOURCES})
 set_tests_properties(rtl_lint PROPERTIES LABELS "unit")
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fpga/CMakeLists.txt AND NOT LOCKWORM_WIP_SKIP_FPGA)
-  add_subdirectory(fpga)
-endif()
+add_subdirectory(fpga)

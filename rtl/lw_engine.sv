@@ -10,7 +10,7 @@
 // result does not depend on the update order; muscles read the new bank.
 // The arithmetic is specified in docs/neural-engine.md and is bit-exact with
 // hls/lw_engine.cpp. Cycles per step:
-//   15 * neurons + 11 * muscles + entries visited + 3.
+//   17 * neurons + 12 * muscles + entries visited + 3.
 module lw_engine (
   input  logic        clk_i,
   input  logic        rst_ni,
@@ -36,17 +36,12 @@ module lw_engine (
   localparam int EAddrW = $clog2(LwMaxEntries);
   localparam int EEndW = EAddrW + 1;
   localparam int MIdxW = $clog2(LwMaxMuscles);
-  localparam int XW = 40;  // wide enough for every intermediate sum
-
-  localparam logic signed [XW-1:0] VMax = (40'sd1 <<< (VW - 1)) - 40'sd1;
-  localparam logic signed [XW-1:0] VMin = -(40'sd1 <<< (VW - 1));
-  localparam logic signed [XW-1:0] KMax = (40'sd1 <<< (KW - 1)) - 40'sd1;
-  localparam logic signed [XW-1:0] KMin = -(40'sd1 <<< (KW - 1));
-  localparam logic signed [XW-1:0] SMax = (40'sd1 <<< (SW - 1)) - 40'sd1;
-  localparam logic signed [XW-1:0] SMin = -(40'sd1 <<< (SW - 1));
-  localparam logic signed [XW-1:0] PMax = (40'sd1 <<< (PW - 1)) - 40'sd1;
-  localparam logic signed [XW-1:0] PMin = -(40'sd1 <<< (PW - 1));
-  localparam logic signed [XW-1:0] Half = 40'sd1 <<< (KF - 1);
+  // Every intermediate fits 34 bits: the widest is a sum of two 32-bit values
+  // plus a rounding constant. Saturation checks that the bits above the
+  // target width all equal its sign bit, which maps onto LUTs instead of
+  // magnitude comparators' carry chains.
+  localparam int XW = 34;
+  localparam logic signed [XW-1:0] Half = XW'(1) <<< (KF - 1);
   localparam logic signed [KW-1:0] KOne = KW'(1 << KF);
 
   // ---- fixed-point primitives (the same as hls/lw_formats.hpp) ----
@@ -63,24 +58,20 @@ module lw_engine (
     ext_p = {{(XW - PW){a[PW-1]}}, a};
   endfunction
   function automatic logic signed [VW-1:0] sat_v(input logic signed [XW-1:0] x);
-    if (x > VMax) sat_v = VMax[VW-1:0];
-    else if (x < VMin) sat_v = VMin[VW-1:0];
-    else sat_v = x[VW-1:0];
+    if (&x[XW-1:VW-1] || ~|x[XW-1:VW-1]) sat_v = x[VW-1:0];
+    else sat_v = {x[XW-1], {(VW - 1){!x[XW-1]}}};
   endfunction
   function automatic logic signed [KW-1:0] sat_k(input logic signed [XW-1:0] x);
-    if (x > KMax) sat_k = KMax[KW-1:0];
-    else if (x < KMin) sat_k = KMin[KW-1:0];
-    else sat_k = x[KW-1:0];
+    if (&x[XW-1:KW-1] || ~|x[XW-1:KW-1]) sat_k = x[KW-1:0];
+    else sat_k = {x[XW-1], {(KW - 1){!x[XW-1]}}};
   endfunction
   function automatic logic signed [SW-1:0] sat_s(input logic signed [XW-1:0] x);
-    if (x > SMax) sat_s = SMax[SW-1:0];
-    else if (x < SMin) sat_s = SMin[SW-1:0];
-    else sat_s = x[SW-1:0];
+    if (&x[XW-1:SW-1] || ~|x[XW-1:SW-1]) sat_s = x[SW-1:0];
+    else sat_s = {x[XW-1], {(SW - 1){!x[XW-1]}}};
   endfunction
   function automatic logic signed [PW-1:0] sat_p(input logic signed [XW-1:0] x);
-    if (x > PMax) sat_p = PMax[PW-1:0];
-    else if (x < PMin) sat_p = PMin[PW-1:0];
-    else sat_p = x[PW-1:0];
+    if (&x[XW-1:PW-1] || ~|x[XW-1:PW-1]) sat_p = x[PW-1:0];
+    else sat_p = {x[XW-1], {(PW - 1){!x[XW-1]}}};
   endfunction
   // Round to nearest (ties up) and drop KF fraction bits.
   function automatic logic signed [XW-1:0] rnd(input logic signed [XW-1:0] x);
@@ -93,8 +84,8 @@ module lw_engine (
 
   typedef enum logic [4:0] {
     StIdle, StSelect, StFetch, StWait, StStream,
-    StNFin0, StNFin1, StNFin2, StNFin3, StNFin4, StNFin5, StNFin6, StNFin7,
-    StMFin0, StMFin1, StMFin2, StMFin3, StFinish
+    StNFin0, StNFin1, StNFin2, StNFin3, StNFin4, StNFin5, StNFin6, StNFin7, StNFin8, StNFin9,
+    StMFin0, StMFin1, StMFin2, StMFin3, StMFin4, StFinish
   } state_e;
 
   state_e state_q, state_d;
@@ -203,20 +194,25 @@ module lw_engine (
   logic signed [KW-1:0] f_kleak_q, f_sexc_q, f_sinh_q, f_g_q, f_theta_q, f_diff_q, f_drive_q;
   logic f_on_q, f_type_q;
   logic signed [PW-1:0] f_acc_q;
-  logic signed [VW-1:0] v_next;
+  logic signed [VW-1:0] v_next, f_vnext_q;
   logic on_next;
-  logic signed [KW-1:0] theta_sat, theta_next;
+  logic signed [KW-1:0] theta_sat, f_thsat_q, theta_next;
 
   always_comb begin
+    // Each of these is registered before the next stage uses it, so that
+    // no cycle chains an adder, a saturation and a comparison.
     v_next = sat_v(ext_v(f_v_q) + rnd(ext_p(f_acc_q)));
     if (!f_type_q) on_next = 1'b0;
-    else if (v_next >= f_von_q) on_next = 1'b1;
-    else if (v_next <= f_voff_q) on_next = 1'b0;
+    else if (f_vnext_q >= f_von_q) on_next = 1'b1;
+    else if (f_vnext_q <= f_voff_q) on_next = 1'b0;
     else on_next = f_on_q;
     theta_sat = sat_k(ext_k(f_theta_q) + rnd({{(XW - 32){prod_q[31]}}, prod_q}));
-    if (theta_sat < 0) theta_next = '0;
-    else if (theta_sat > theta_max_q) theta_next = theta_max_q;
-    else theta_next = theta_sat;
+    // Clamp to 0, then to theta_max, in that order (as the HLS twin does; a
+    // negative theta_max therefore wins). Written with one comparator and
+    // the two sign bits so the two clamps do not chain.
+    if (f_thsat_q[KW-1]) theta_next = theta_max_q[KW-1] ? theta_max_q : '0;
+    else if (f_thsat_q > theta_max_q) theta_next = theta_max_q;
+    else theta_next = f_thsat_q;
   end
 
   // multiplier operands by state: stage 3 of the stream, or a finish step
@@ -228,7 +224,7 @@ module lw_engine (
       StNFin2: begin mul_a = f_kleak_q; mul_b = f_dleak_q; end
       StNFin3: begin mul_a = f_sexc_q;  mul_b = f_dexc_q;  end
       StNFin4: begin mul_a = f_sinh_q;  mul_b = f_dinh_q;  end
-      StNFin5: begin mul_a = f_g_q;     mul_b = f_v_q;     end
+      StNFin5, StNFin6: begin mul_a = f_g_q; mul_b = f_v_q; end  // held for NFin7
       StMFin2: begin mul_a = alpha_q;   mul_b = f_diff_q;  end
       default: begin
         mul_a = p3_w_q;
@@ -286,14 +282,17 @@ module lw_engine (
       StNFin4: state_d = StNFin5;
       StNFin5: state_d = StNFin6;
       StNFin6: state_d = StNFin7;
-      StNFin7: begin
+      StNFin7: state_d = StNFin8;
+      StNFin8: state_d = StNFin9;
+      StNFin9: begin
         idx_d = idx_q + 1'b1;
         state_d = StSelect;
       end
       StMFin0: state_d = StMFin1;
       StMFin1: state_d = StMFin2;
       StMFin2: state_d = StMFin3;
-      StMFin3: begin
+      StMFin3: state_d = StMFin4;
+      StMFin4: begin
         idx_d = idx_q + 1'b1;
         state_d = StSelect;
       end
@@ -422,7 +421,10 @@ module lw_engine (
       StNFin3: f_acc_q <= prod_q;
       StNFin4: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_s(prod_q));
       StNFin5: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_s(prod_q));
-      StNFin6: f_acc_q <= sat_p(ext_p(sat_p(ext_p(f_acc_q) + ext_p(acc_gv_q))) - ext_s(prod_q));
+      StNFin6: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_p(acc_gv_q));
+      StNFin7: f_acc_q <= sat_p(ext_p(f_acc_q) - ext_s(prod_q));
+      StNFin8: f_vnext_q <= v_next;
+      StMFin3: f_thsat_q <= theta_sat;
       StMFin0: f_drive_q <= sat_k(rnd(ext_s(acc_exc_q)));
       StMFin1: begin
         f_theta_q <= theta_rdata;
@@ -441,9 +443,9 @@ module lw_engine (
   logic v_we;
   logic [NIdxW:0] v_waddr, v_raddr;
   logic [VW:0] v_wdata;
-  assign v_we = idle ? (mem_wr && hit(region, 4'(LwRegionV))) : (state_q == StNFin7);
+  assign v_we = idle ? (mem_wr && hit(region, 4'(LwRegionV))) : (state_q == StNFin9);
   assign v_waddr = idle ? {bank_q, off[NIdxW-1:0]} : {!bank_q, idx_n};
-  assign v_wdata = idle ? host_wdata_i[VW:0] : {on_next, v_next};
+  assign v_wdata = idle ? host_wdata_i[VW:0] : {on_next, f_vnext_q};
   // In the first finish step the V and type ports read the target itself;
   // otherwise they follow the stream.
   logic own_read;
@@ -491,7 +493,7 @@ module lw_engine (
   );
 
   logic th_we;
-  assign th_we = idle ? (mem_wr && hit(region, 4'(LwRegionTheta))) : (state_q == StMFin3);
+  assign th_we = idle ? (mem_wr && hit(region, 4'(LwRegionTheta))) : (state_q == StMFin4);
   lw_ram_1r1w #(.Width(KW), .Depth(LwMaxMuscles)) u_theta (
     .clk_i, .we_i(th_we), .waddr_i(idle ? off[MIdxW-1:0] : idx_m),
     .wdata_i(idle ? host_wdata_i[KW-1:0] : theta_next), .raddr_i(idle ? off[MIdxW-1:0] : idx_m),

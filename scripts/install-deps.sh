@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
-  verilator iverilog yosys nextpnr-ice40 fpga-icestorm
+  verilator iverilog yosys nextpnr-ice40 fpga-icestorm python3
 )
 
 missing=()

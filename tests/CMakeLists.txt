@@ -21,11 +21,8 @@ lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_ph
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli PROPERTIES LABELS "unit")
 
-# The neural engine: formats, HLS vs RTL equivalence, the connectome.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fpga/CMakeLists.txt AND NOT LOCKWORM_WIP_SKIP_FPGA)
-  add_subdirectory(fpga)
-endif()
-
+# The neural engine: formats, RTL vs HLS equivalence, dynamics, the
+# connectome (the real one on both engines is a system test: ~30 s).
 add_library(lockworm_test_support STATIC neural/random_engine.cpp)
 target_include_directories(lockworm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lockworm_test_support PUBLIC lockworm_hls PRIVATE lockworm_warnings)
@@ -33,10 +30,12 @@ target_link_libraries(lockworm_test_support PUBLIC lockworm_hls PRIVATE lockworm
 lockworm_test(test_formats SOURCES neural/test_formats.cpp LIBS lockworm_hls LABELS unit)
 target_compile_definitions(test_formats PRIVATE LOCKWORM_RTL_DIR="${LOCKWORM_RTL_DIR}")
 lockworm_test(test_engine  SOURCES neural/test_engine.cpp  LIBS lockworm_rtl lockworm_test_support LABELS unit)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rtl/CMakeLists.txt)
-  add_subdirectory(rtl)
-endif()
 lockworm_test(test_network SOURCES neural/test_network.cpp LIBS lockworm_neural LABELS unit)
 lockworm_test(test_connectome SOURCES neural/test_connectome.cpp LIBS lockworm_neural lockworm_physics LABELS unit)
 lockworm_test(test_engine_connectome SOURCES neural/test_engine_connectome.cpp
               LIBS lockworm_neural lockworm_rtl LABELS system)
+
+# The RTL under a second simulator and as a synthesised netlist (tests/rtl),
+# and the iCE40 board top's SPI host link (tests/fpga).
+add_subdirectory(rtl)
+add_subdirectory(fpga)

@@ -26,7 +26,7 @@ void random_engine(std::mt19937_64& rng, const RandomSpec& spec, hls::EngineConf
   c.e_exc = random_word(rng, x, -32768, 32767);
   c.e_inh = random_word(rng, x, -32768, 32767);
   c.muscle_alpha = random_word(rng, x, -32768, 32767);
-  c.theta_max = random_word(rng, x, 0, 32767);
+  c.theta_max = random_word(rng, x, -32768, 32767);
   for (int i = 0; i < hls::kSigmoidSize; ++i) c.sigmoid[i] = random_word(rng, x, -32768, 32767);
   for (int i = 0; i < spec.neurons; ++i) {
     c.k_leak[i] = random_word(rng, x, -32768, 32767);

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
+#include <sstream>
 #include <string>
 
 #include "hls/lw_formats.hpp"
@@ -15,18 +15,30 @@
 namespace lockworm::hls {
 namespace {
 
+// Every `localparam int Name = value;` line (decimal or 32'h hex). Plain
+// string scanning: GCC 12's std::regex trips -Wmaybe-uninitialized under the
+// sanitizer build.
 std::map<std::string, long long> read_svh(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in) << "cannot open " << path;
-  const std::regex line(R"(^\s*localparam\s+int\s+(\w+)\s*=\s*(32'h)?([0-9A-Fa-f_]+)\s*;)");
   std::map<std::string, long long> out;
+  const std::string key = "localparam int ";
   std::string text;
   while (std::getline(in, text)) {
-    std::smatch m;
-    if (!std::regex_search(text, m, line)) continue;
-    std::string digits = m[3];
-    std::erase(digits, '_');
-    out[m[1]] = std::stoll(digits, nullptr, m[2].matched ? 16 : 10);
+    const auto at = text.find(key);
+    const auto eq = text.find('=');
+    const auto end = text.find(';');
+    if (at == std::string::npos || at != text.find_first_not_of(" \t") || eq == std::string::npos ||
+        end == std::string::npos)
+      continue;
+    std::istringstream name_in(text.substr(at + key.size(), eq - at - key.size()));
+    std::string name;
+    name_in >> name;
+    std::string value = text.substr(eq + 1, end - eq - 1);
+    std::erase(value, ' ');
+    std::erase(value, '_');
+    const bool hex = value.rfind("32'h", 0) == 0;
+    out[name] = std::stoll(hex ? value.substr(4) : value, nullptr, hex ? 16 : 10);
   }
   return out;
 }
