@@ -5,10 +5,11 @@ target_link_libraries(lockworm_bridge PUBLIC lockworm_physics nlohmann_json::nlo
 
 # Networks in physical units, the connectome tables, and their compilation
 # into the engine's fixed-point image.
-add_library(lockworm_neural STATIC network.cpp csv.cpp connectome.cpp)
+add_library(lockworm_neural STATIC network.cpp csv.cpp connectome.cpp neural_backend.cpp float_backend.cpp
+            circuits.cpp closed_loop.cpp)
 target_include_directories(lockworm_neural PUBLIC ${PROJECT_SOURCE_DIR})
 # physics: the 95 muscle names the neuromuscular table is checked against.
-target_link_libraries(lockworm_neural PUBLIC lockworm_hls PRIVATE lockworm_physics lockworm_warnings)
+target_link_libraries(lockworm_neural PUBLIC lockworm_hls lockworm_physics PRIVATE lockworm_warnings)
 # Where the published tables are read from (never copied into the project).
 target_compile_definitions(lockworm_neural PUBLIC LOCKWORM_CONNECTOME_DIR="${LOCKWORM_CONNECTOME_DIR}")
 

@@ -97,7 +97,8 @@ CompiledNetwork compile(const Network& net, double dt_s) {
     c.v_off[i] = checked_v(nr.off_mV, who + ": off_mV");
     if (nr.model == NeuronModel::bistable && nr.off_mV >= nr.on_mV)
       throw NetworkError(who + ": bistable needs off_mV < on_mV (got " + fmt(nr.off_mV) + " >= " + fmt(nr.on_mV) + ")");
-    s.v[i] = c.e_leak[i];
+    s.v[i] = std::isnan(nr.initial_mV) ? c.e_leak[i] : checked_v(nr.initial_mV, who + ": initial_mV");
+    s.on[i] = nr.model == NeuronModel::bistable && nr.initially_on ? 1 : 0;
   }
 
   // Entries sorted by target: each neuron's chemical inputs in list order,

@@ -7,6 +7,7 @@
 // the neuron it acts on, and every current into the drive I/gL in mV.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,8 @@ struct Neuron {
   double rest_mV = -35.0;
   double on_mV = -20.0;   // bistable: switches on at V >= on
   double off_mV = -30.0;  // bistable: switches off at V <= off
+  bool initially_on = false;  // bistable: the latch at t = 0 (breaks left/right symmetry)
+  double initial_mV = std::numeric_limits<double>::quiet_NaN();  // V at t = 0; NaN: rest_mV
 };
 
 struct ChemicalSynapse {

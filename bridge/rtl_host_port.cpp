@@ -73,11 +73,12 @@ uint32_t RtlHostPort::read(uint32_t addr) {
 }
 
 uint32_t RtlHostPort::step() {
-  write(hls::address(hls::kRegionReg, hls::kRegCtrl), 1u);
+  write(hls::address(hls::kRegionReg, hls::kRegCtrl),
+        hls::kCtrlStart | (take_hang_fault() ? 1u << hls::kCtrlHangBit : 0u));
   uint64_t busy = 0;
   while (top_->busy_o) {
     if (busy == budget_)
-      throw EngineHangError("lw_engine: step " + std::to_string(steps_ + 1) + " did not finish within " +
+      throw hls::EngineHangError("lw_engine: step " + std::to_string(steps_ + 1) + " did not finish within " +
                             std::to_string(budget_) + " cycles");
     tick();
     ++busy;

@@ -16,11 +16,6 @@ class Vlw_engine;
 
 namespace lockworm::neural {
 
-// Thrown when the engine does not raise done within the cycle budget.
-struct EngineHangError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 struct RtlOptions {
   // Verilator's +verilator+rand+reset+N: 0 = zeros, 1 = ones, 2 = random
   // initial values for every register and memory bit the RTL does not reset.

@@ -31,6 +31,7 @@ lockworm_test(test_formats SOURCES neural/test_formats.cpp LIBS lockworm_hls LAB
 target_compile_definitions(test_formats PRIVATE LOCKWORM_RTL_DIR="${LOCKWORM_RTL_DIR}")
 lockworm_test(test_engine  SOURCES neural/test_engine.cpp  LIBS lockworm_rtl lockworm_test_support LABELS unit)
 lockworm_test(test_network SOURCES neural/test_network.cpp LIBS lockworm_neural LABELS unit)
+lockworm_test(test_float_backend SOURCES neural/test_float_backend.cpp LIBS lockworm_neural LABELS unit)
 lockworm_test(test_connectome SOURCES neural/test_connectome.cpp LIBS lockworm_neural lockworm_physics LABELS unit)
 lockworm_test(test_engine_connectome SOURCES neural/test_engine_connectome.cpp
               LIBS lockworm_neural lockworm_rtl LABELS system)
@@ -39,3 +40,7 @@ lockworm_test(test_engine_connectome SOURCES neural/test_engine_connectome.cpp
 # and the iCE40 board top's SPI host link (tests/fpga).
 add_subdirectory(rtl)
 add_subdirectory(fpga)
+
+# The lockstep closed loop on every backend (2 s of rtl and hls bodies per
+# circuit: a system test).
+lockworm_test(test_closed_loop SOURCES neural/test_closed_loop.cpp LIBS lockworm_neural lockworm_rtl LABELS system)

@@ -170,6 +170,26 @@ TEST(EngineEquivalence, ThresholdBoundaries) {
   }
 }
 
+// A hung engine (fault injection: done never rises) ends the step with an
+// error that names the step, never a hang of the host.
+TEST(EngineHostPort, HangFaultIsReportedNotWaitedFor) {
+  neural::RtlOptions options;
+  options.cycle_budget = 5000;
+  neural::RtlHostPort rtl(options);
+  hls::HlsHostPort golden;
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    EXPECT_EQ(port->step(), hls::step_cycles(0, 0, 0));
+    port->arm_hang_fault();
+    try {
+      port->step();
+      ADD_FAILURE() << "a hung step returned";
+    } catch (const hls::EngineHangError& e) {
+      EXPECT_NE(std::string(e.what()).find("step 2"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(rtl.read(address(hls::kRegionReg, hls::kRegStatus)) & hls::kStatusBusy, hls::kStatusBusy);
+}
+
 // Neuron and muscle counts above capacity clamp to it, in both twins.
 TEST(EngineHostPort, OversizedCountsClamp) {
   std::mt19937_64 rng(21);

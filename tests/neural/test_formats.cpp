@@ -60,7 +60,7 @@ TEST(Formats, RtlTableMatchesCpp) {
       {"LwRegNMuscles", kRegNMuscles}, {"LwRegEExc", kRegEExc}, {"LwRegEInh", kRegEInh},
       {"LwRegMAlpha", kRegMAlpha}, {"LwRegThetaMax", kRegThetaMax}, {"LwRegCycles", kRegCycles},
       {"LwRegSteps", kRegSteps}, {"LwRegMaxNeurons", kRegMaxNeurons}, {"LwRegMaxEntries", kRegMaxEntries},
-      {"LwRegMaxMuscles", kRegMaxMuscles}, {"LwIdValue", kIdValue},
+      {"LwRegMaxMuscles", kRegMaxMuscles}, {"LwIdValue", kIdValue}, {"LwCtrlHangBit", kCtrlHangBit},
   };
   EXPECT_EQ(rtl.size(), cpp.size()) << "the two tables name different sets of constants";
   for (const auto& [name, value] : cpp) {

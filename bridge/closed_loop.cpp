@@ -1,0 +1,97 @@
+#include "bridge/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lockworm::neural {
+
+SensoryEncoder::SensoryEncoder(const physics::Model& model, const Circuit& circuit, const SensoryParams& params)
+    : model_(model), circuit_(circuit), params_(params), segments_(model.muscles().segments) {
+  for (const Proprioceptor& p : circuit.proprioceptors) {
+    std::vector<int> field;
+    for (int s = 0; s < segments_; ++s) {
+      const double centre = (s + 0.5) / segments_;
+      if (centre >= p.from && centre <= p.to) field.push_back(s);
+    }
+    // A field shorter than a segment still senses the segment it lies in.
+    if (field.empty())
+      field.push_back(std::clamp(static_cast<int>(0.5 * (p.from + p.to) * segments_), 0, segments_ - 1));
+    fields_.push_back(std::move(field));
+  }
+}
+
+void SensoryEncoder::segment_strain(const physics::State& state, std::vector<double>& dorsal,
+                                    std::vector<double>& ventral) const {
+  dorsal.assign(static_cast<std::size_t>(segments_), 0.0);
+  ventral.assign(static_cast<std::size_t>(segments_), 0.0);
+  std::vector<int> nd(static_cast<std::size_t>(segments_), 0), nv(static_cast<std::size_t>(segments_), 0);
+  for (const physics::Spring& s : model_.geometry().springs) {
+    if (s.kind != physics::SpringKind::longitudinal || s.quadrant == physics::Quadrant::none || s.segment < 0) continue;
+    const double len = (state.x.segment<3>(3 * s.a) - state.x.segment<3>(3 * s.b)).norm();
+    const double strain = len / s.rest_length - 1.0;
+    const auto seg = static_cast<std::size_t>(s.segment);
+    if (s.quadrant == physics::Quadrant::dl || s.quadrant == physics::Quadrant::dr) {
+      dorsal[seg] += strain;
+      ++nd[seg];
+    } else {
+      ventral[seg] += strain;
+      ++nv[seg];
+    }
+  }
+  for (std::size_t i = 0; i < dorsal.size(); ++i) {
+    if (nd[i] > 0) dorsal[i] /= nd[i];
+    if (nv[i] > 0) ventral[i] /= nv[i];
+  }
+}
+
+void SensoryEncoder::encode(const physics::State& state, double touch_anterior_uN, double touch_posterior_uN,
+                            std::vector<double>& drive) const {
+  drive.assign(circuit_.network.neurons.size(), 0.0);
+  std::vector<double> dorsal, ventral;
+  segment_strain(state, dorsal, ventral);
+  for (std::size_t i = 0; i < circuit_.proprioceptors.size(); ++i) {
+    const Proprioceptor& p = circuit_.proprioceptors[i];
+    // Stretch of its own side relative to the opposite side: the bending
+    // signal, without the common-mode shortening of the whole body.
+    const std::vector<double>& own = p.ventral ? ventral : dorsal;
+    const std::vector<double>& other = p.ventral ? dorsal : ventral;
+    double sum = 0.0;
+    for (int s : fields_[i]) sum += 0.5 * (own[static_cast<std::size_t>(s)] - other[static_cast<std::size_t>(s)]);
+    drive[static_cast<std::size_t>(p.neuron)] += params_.stretch_gain_mV * sum / static_cast<double>(fields_[i].size());
+  }
+  for (const TouchSensor& t : circuit_.touch)
+    drive[static_cast<std::size_t>(t.neuron)] +=
+        params_.touch_gain_mV_per_uN * (t.region == TouchRegion::anterior ? touch_anterior_uN : touch_posterior_uN);
+  const std::vector<int>& command = params_.command > 0   ? circuit_.forward_command
+                                    : params_.command < 0 ? circuit_.backward_command
+                                                          : std::vector<int>{};
+  for (int n : command) drive[static_cast<std::size_t>(n)] += params_.command_mV;
+}
+
+ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physics::Stepper& stepper,
+                       NeuralBackend& backend, const SensoryEncoder& encoder, const LoopSettings& settings)
+    : model_(model), state_(state), stepper_(stepper), backend_(backend), encoder_(encoder), settings_(settings) {
+  applied_ = physics::VecX::Zero(physics::kMuscleCount);
+  next_ = physics::VecX::Zero(physics::kMuscleCount);
+}
+
+void ClosedLoop::add_impulse(int neuron, double mV) { impulses_.emplace_back(neuron, mV); }
+
+void ClosedLoop::advance() {
+  encoder_.encode(state_, 0.0, 0.0, drive_);
+  for (const auto& [n, mV] : impulses_) drive_[static_cast<std::size_t>(n)] += mV;
+  impulses_.clear();
+  for (int i = 0; i < backend_.neuron_count(); ++i) backend_.set_drive(i, drive_[static_cast<std::size_t>(i)]);
+  backend_.step();
+  // This interval runs on the previous step's theta; this step's applies next.
+  applied_ = next_;
+  for (int m = 0; m < physics::kMuscleCount && m < backend_.muscle_count(); ++m)
+    next_[m] = settings_.muscle_gain * backend_.theta(m);
+  for (int k = 0; k < settings_.physics_steps_per_neural_step; ++k) {
+    state_.theta = applied_;
+    stepper_.step(state_);
+  }
+  ++steps_;
+}
+
+}  // namespace lockworm::neural
