@@ -62,6 +62,8 @@ enum Register : uint32_t {
   kRegMaxMuscles = 13,
 };
 inline constexpr uint32_t kIdValue = 0x4C570001u;
+inline constexpr uint32_t kCtrlStart = 1u << 0;
+inline constexpr int kCtrlHangBit = 1;  // with start: the engine never finishes (fault injection)
 inline constexpr uint32_t kStatusBusy = 1u << 0;
 inline constexpr uint32_t kStatusDone = 1u << 1;
 inline constexpr uint32_t kStatusAccessError = 1u << 2;

@@ -1,6 +1,7 @@
 #include "hls/lw_host_port.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace lockworm::hls {
 namespace {
@@ -96,7 +97,8 @@ void HlsHostPort::write(uint32_t addr, uint32_t data) {
     case kRegionReg:
       switch (off) {
         case kRegCtrl:
-          if (data & 1u) step();
+          if (data & (1u << kCtrlHangBit)) arm_hang_fault();
+          if (data & kCtrlStart) step();
           break;
         case kRegStatus:
           if (data & kStatusAccessError) error_ = false;
@@ -173,6 +175,10 @@ uint32_t HlsHostPort::read(uint32_t addr) {
 }
 
 uint32_t HlsHostPort::step() {
+  // The C++ model cannot hang; it reports what the RTL's host would see.
+  if (take_hang_fault())
+    throw EngineHangError("lw_engine (hls model): step " + std::to_string(steps_ + 1) +
+                          " did not finish: hang fault injected");
   engine_step(*config_, *state_);
   cycles_ = step_cycles(*config_);
   ++steps_;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -21,7 +22,22 @@ class HostPort {
   virtual uint32_t read(uint32_t addr) = 0;
   // Pulses start and returns once done rises; the result is the number of
   // cycles the engine was busy (for the HLS model: the documented formula).
+  // Throws EngineHangError if done does not rise within the cycle budget.
   virtual uint32_t step() = 0;
+  // Fault injection for the timing tests: the next step starts with
+  // CTRL.hang set, so the engine never raises done.
+  void arm_hang_fault() { hang_armed_ = true; }
+
+ protected:
+  bool take_hang_fault() { return std::exchange(hang_armed_, false); }
+
+ private:
+  bool hang_armed_ = false;
+};
+
+// Thrown when an engine does not finish a step within its cycle budget.
+struct EngineHangError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // Entries one step visits: the pointer walk over the row ends.

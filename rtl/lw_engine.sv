@@ -85,7 +85,7 @@ module lw_engine (
   typedef enum logic [4:0] {
     StIdle, StSelect, StFetch, StWait, StStream,
     StNFin0, StNFin1, StNFin2, StNFin3, StNFin4, StNFin5, StNFin6, StNFin7, StNFin8, StNFin9,
-    StMFin0, StMFin1, StMFin2, StMFin3, StMFin4, StFinish
+    StMFin0, StMFin1, StMFin2, StMFin3, StMFin4, StFinish, StHang
   } state_e;
 
   state_e state_q, state_d;
@@ -243,7 +243,9 @@ module lw_engine (
     drain_d = drain_q;
     unique case (state_q)
       StIdle: begin
-        if (start) begin
+        if (start && host_wdata_i[LwCtrlHangBit]) begin
+          state_d = StHang;  // fault injection: busy until reset, done never rises
+        end else if (start) begin
           state_d = StSelect;
           muscle_d = 1'b0;
           idx_d = '0;
@@ -297,6 +299,7 @@ module lw_engine (
         state_d = StSelect;
       end
       StFinish: state_d = StIdle;
+      StHang: state_d = StHang;
       default: state_d = StIdle;
     endcase
   end

@@ -43,7 +43,8 @@ localparam int LwRegionMRowEnd = 12;
 
 // Registers (word offsets in region 0).
 localparam int LwRegId       = 0;   // read-only: LwIdValue
-localparam int LwRegCtrl     = 1;   // write bit 0 = start one neural step
+localparam int LwRegCtrl     = 1;   // write: bit 0 start one neural step, bit 1 with it: hang (fault injection)
+localparam int LwCtrlHangBit = 1;
 localparam int LwRegStatus   = 2;   // bit 0 busy, bit 1 done, bit 2 access error (write 1 to clear)
 localparam int LwRegNNeurons = 3;
 localparam int LwRegNMuscles = 4;
