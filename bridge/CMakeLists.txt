@@ -1,7 +1,8 @@
-# Scene loading and the run loop.
+# Scene loading and the run loop (sine driver, or a circuit in closed loop).
 add_library(lockworm_bridge STATIC scene.cpp run.cpp)
 target_include_directories(lockworm_bridge PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lockworm_bridge PUBLIC lockworm_physics nlohmann_json::nlohmann_json PRIVATE lockworm_warnings)
+target_link_libraries(lockworm_bridge PUBLIC lockworm_physics nlohmann_json::nlohmann_json
+                      PRIVATE lockworm_neural lockworm_rtl lockworm_warnings)
 
 # Networks in physical units, the connectome tables, and their compilation
 # into the engine's fixed-point image.

@@ -44,10 +44,10 @@ RtlHostPort::~RtlHostPort() {
 void RtlHostPort::tick() {
   top_->clk_i = 1;
   top_->eval();
-  if (trace_) trace_->dump(static_cast<uint64_t>(2 * cycles_ + 1));
+  if (trace_ && tracing_) trace_->dump(static_cast<uint64_t>(2 * cycles_ + 1));
   top_->clk_i = 0;
   top_->eval();
-  if (trace_) trace_->dump(static_cast<uint64_t>(2 * cycles_ + 2));
+  if (trace_ && tracing_) trace_->dump(static_cast<uint64_t>(2 * cycles_ + 2));
   ++cycles_;
 }
 

@@ -39,6 +39,9 @@ class RtlHostPort final : public hls::HostPort {
   uint32_t step() override;
 
   uint64_t cycles() const { return cycles_; }  // clock cycles simulated since construction
+  // With a trace file open: whether cycles are written to it (a window keeps
+  // files small).
+  void set_tracing(bool on) { tracing_ = on; }
   uint64_t steps() const { return steps_; }
 
  private:
@@ -50,6 +53,7 @@ class RtlHostPort final : public hls::HostPort {
   uint64_t cycles_ = 0;
   uint64_t steps_ = 0;
   uint64_t budget_ = 0;
+  bool tracing_ = true;
 };
 
 }  // namespace lockworm::neural

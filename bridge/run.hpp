@@ -3,7 +3,9 @@
 #pragma once
 
 #include <filesystem>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 #include "bridge/scene.hpp"
 #include "physics/gait.hpp"
@@ -21,11 +23,24 @@ struct RunSummary {
   int max_contact_sweeps = 0;
   std::int64_t unconverged_contact_steps = 0;
   double mean_linear_iterations = 0.0;
+  // Neural driver only.
+  std::string backend;
+  std::string circuit;
+  std::int64_t neural_steps = 0;
+  std::uint32_t cycles_per_step = 0;     // engine cycles of one neural step (constant per circuit)
+  std::uint64_t engine_cycles = 0;       // all engine cycles of the run (rtl: simulated)
+  double deadline_slack_ns = 0.0;        // worst neural dt - cycles / FPGA clock
+  std::int64_t saturations = 0;          // sensory inputs clipped to the V format
 };
 
 struct RunOptions {
   // Called every recorded frame with the simulated time (progress display).
   std::function<void(double)> on_frame;
+  std::string backend;        // overrides driver.backend when not empty
+  std::string trace_fst;      // rtl backend: FST waveform of the engine
+  double trace_from = 0.0;    // simulated-time window of the waveform (s)
+  double trace_to = 1e300;
+  std::function<void(const std::string&)> on_warning;
 };
 
 // Runs the scene and writes DIR/summary.json, DIR/trajectory.csv and

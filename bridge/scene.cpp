@@ -203,24 +203,50 @@ Scene parse_scene(const json& document, const std::string& name) {
   }
   {
     Reader d = top.child("driver");
-    d.choice("type", "sine", {"sine"});
-    physics::SineDriverParams& sd = scene.driver;
-    if (p.preset == "physiological") sd.amplitude = 10.0;
-    sd.amplitude = d.number("amplitude", sd.amplitude, 0.0, 1e6, "0..1e6 (C of seed eq. 7)");
-    sd.period = d.number("period_s", sd.period, 0.05, 100.0, "0.05..100 s");
-    sd.phase = d.number("phase_rad", sd.phase, -100.0, 100.0, "-100..100 rad");
-    sd.forward = d.choice("direction", "forward", {"forward", "backward"}) == "forward";
-    sd.plane = d.choice("plane", scene.pose.side == physics::LyingSide::ventral ? "left-right" : "dorsal-ventral",
-                        {"left-right", "dorsal-ventral"}) == "left-right"
-                   ? physics::BendPlane::left_right
-                   : physics::BendPlane::dorsal_ventral;
-    sd.onset = d.number("onset_s", sd.onset, 0.0, 1e5, "0..1e5 s");
-    d.finish();
+    const bool neural = d.choice("type", "sine", {"sine", "neural"}) == "neural";
+    const double preset_amplitude = p.preset == "physiological" ? 10.0 : 2000.0;
+    if (neural) {
+      NeuralDriver& nd = scene.neural;
+      nd.enabled = true;
+      nd.circuit = d.choice("circuit", nd.circuit, {"motor-circuit", "connectome"});
+      nd.backend = d.choice("backend", nd.backend, {"rtl", "hls", "float"});
+      const std::string command = d.choice("command", "forward", {"forward", "backward", "none"});
+      nd.command = command == "forward" ? 1 : command == "backward" ? -1 : 0;
+      nd.neural_dt = d.number("neural_dt_s", p.dt, 1e-5, 0.1, "1e-5..0.1 s, a whole multiple of solver.dt_s");
+      const double ratio = nd.neural_dt / p.dt;
+      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0)
+        d.fail(d.key_path("neural_dt_s"), "must be a whole multiple of solver.dt_s (" + std::to_string(p.dt) + " s)");
+      nd.muscle_gain = d.number("muscle_gain", preset_amplitude, 0.0, 1e6, "0..1e6 (physics theta per unit engine theta)");
+      nd.stretch_gain_mV = d.number("stretch_gain_mV", nd.stretch_gain_mV, -1e5, 1e5, "-1e5..1e5 mV per unit strain");
+      nd.command_mV = d.number("command_mV", nd.command_mV, -500.0, 500.0, "-500..500 mV");
+      nd.fpga_clock_hz = 1e6 * d.number("fpga_clock_mhz", 1e-6 * nd.fpga_clock_hz, 0.1, 1000.0, "0.1..1000 MHz");
+      nd.require_realtime_hardware = d.boolean("require_realtime_hardware", nd.require_realtime_hardware);
+      nd.fault_hang_at_step = d.integer("fault_hang_at_step", 0, 0, 1000000000);
+      d.finish();
+    } else {
+      physics::SineDriverParams& sd = scene.driver;
+      sd.amplitude = d.number("amplitude", preset_amplitude, 0.0, 1e6, "0..1e6 (C of seed eq. 7)");
+      sd.period = d.number("period_s", sd.period, 0.05, 100.0, "0.05..100 s");
+      sd.phase = d.number("phase_rad", sd.phase, -100.0, 100.0, "-100..100 rad");
+      sd.forward = d.choice("direction", "forward", {"forward", "backward"}) == "forward";
+      sd.plane = d.choice("plane", scene.pose.side == physics::LyingSide::ventral ? "left-right" : "dorsal-ventral",
+                          {"left-right", "dorsal-ventral"}) == "left-right"
+                     ? physics::BendPlane::left_right
+                     : physics::BendPlane::dorsal_ventral;
+      sd.onset = d.number("onset_s", sd.onset, 0.0, 1e5, "0..1e5 s");
+      d.finish();
+    }
   }
   {
     Reader r = top.child("run");
     scene.run.duration = r.number("duration_s", scene.run.duration, 1e-6, 1e5, "1e-6..1e5 s");
     scene.run.trajectory_every = r.integer("trajectory_every", scene.run.trajectory_every, 1, 1000000);
+    if (scene.neural.enabled) {
+      const auto per_neural = static_cast<int>(std::llround(scene.neural.neural_dt / p.dt));
+      if (scene.run.trajectory_every % per_neural != 0)
+        r.fail(r.key_path("trajectory_every"), "must be a multiple of the " + std::to_string(per_neural) +
+                                                   " physics steps of one neural step (driver.neural_dt_s)");
+    }
     r.finish();
   }
   top.finish();

@@ -27,11 +27,27 @@ struct RunSettings {
   int trajectory_every = 10;  // record every n-th physics step
 };
 
+// driver.type "neural": a circuit on a neural backend, in closed loop.
+struct NeuralDriver {
+  bool enabled = false;
+  std::string circuit = "motor-circuit";  // motor-circuit | connectome
+  std::string backend = "rtl";            // rtl | hls | float
+  int command = 1;                        // +1 forward (AVB), -1 backward (AVA), 0 none
+  double neural_dt = 1e-3;                // s, a whole multiple of solver.dt_s
+  double muscle_gain = 2000.0;            // physics theta per unit engine theta
+  double stretch_gain_mV = 500.0;
+  double command_mV = 60.0;
+  double fpga_clock_hz = 24e6;            // the iCE40 target's clock
+  bool require_realtime_hardware = false; // a missed deadline is an error, not a warning
+  std::int64_t fault_hang_at_step = 0;    // fault injection (tests): the engine hangs at this step; 0 = never
+};
+
 struct Scene {
   std::string source;  // file name, for messages
   physics::ModelParams physics;
   physics::Pose pose;
   physics::SineDriverParams driver;
+  NeuralDriver neural;
   RunSettings run;
   nlohmann::json resolved;  // the scene with every default filled in
 };

@@ -1,5 +1,6 @@
 // lockworm: the command-line program.
-//   lockworm run SCENE.json --out DIR [--quiet]
+//   lockworm run SCENE.json --out DIR [--quiet] [--backend rtl|hls|float]
+//                [--trace FILE.fst [--trace-window T0:T1]]
 //   lockworm check SCENE.json
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -46,6 +47,13 @@ int main(int argc, char** argv) {
   run->add_option("scene", scene_file, "Scene file (JSON, see docs/scene.md)")->required()->check(CLI::ExistingFile);
   run->add_option("--out", out_dir, "Output folder (created; replaced if it holds an earlier lockworm run)")->required();
   run->add_flag("-q,--quiet", quiet, "No progress display");
+  std::string backend;
+  run->add_option("--backend", backend, "Neural backend for a neural scene (overrides driver.backend)")
+      ->check(CLI::IsMember({"rtl", "hls", "float"}));
+  std::string trace;
+  run->add_option("--trace", trace, "FST waveform of the RTL engine (rtl backend; open with GTKWave)");
+  std::string window;
+  run->add_option("--trace-window", window, "Simulated-time window of the waveform, T0:T1 in seconds")->needs("--trace");
 
   std::string check_file;
   CLI::App* check = app.add_subcommand("check", "Validate a scene file without running it");
@@ -65,6 +73,23 @@ int main(int argc, char** argv) {
     Progress progress(scene.run.duration, !quiet);
     lockworm::bridge::RunOptions options;
     options.on_frame = [&](double t) { progress(t); };
+    options.backend = backend;
+    options.trace_fst = trace;
+    if (!window.empty()) {
+      const auto colon = window.find(':');
+      char* end0 = nullptr;
+      char* end1 = nullptr;
+      const std::string a = window.substr(0, colon), b = colon == std::string::npos ? "" : window.substr(colon + 1);
+      options.trace_from = std::strtod(a.c_str(), &end0);
+      options.trace_to = std::strtod(b.c_str(), &end1);
+      if (colon == std::string::npos || a.empty() || b.empty() || *end0 != '\0' || *end1 != '\0' ||
+          !(options.trace_from >= 0.0) || !(options.trace_to >= options.trace_from))
+        throw lockworm::bridge::SceneError("--trace-window: '" + window +
+                                           "' is not allowed; allowed: T0:T1 in seconds with 0 <= T0 <= T1");
+    }
+    if (!trace.empty() && !trace.ends_with(".fst"))
+      throw lockworm::bridge::SceneError("--trace: '" + trace + "' must name a .fst file");
+    options.on_warning = [](const std::string& w) { std::cerr << "lockworm: warning: " << w << '\n'; };
     const auto s = lockworm::bridge::run_scene(scene, out_dir, options);
     if (!quiet)
       std::cout << "simulated " << s.sim_seconds << " s in " << s.wall_seconds << " s (real-time factor "
@@ -72,6 +97,11 @@ int main(int argc, char** argv) {
                 << 1e3 * s.gait.speed_m_per_s << " mm/s, frequency " << s.gait.frequency_hz << " Hz, wavelength "
                 << s.gait.wavelength_body_lengths << " body lengths\n"
                 << "results: " << out_dir << "/summary.json, " << out_dir << "/trajectory.csv\n";
+    if (!quiet && s.backend == "rtl")  // as ibex's Verilator harness does
+      std::cout << "rtl: " << s.engine_cycles << " engine cycles simulated (" << s.cycles_per_step
+                << " per neural step) in " << s.wall_seconds << " s wall time with the physics: "
+                << (s.wall_seconds > 0 ? static_cast<double>(s.engine_cycles) / s.wall_seconds : 0.0)
+                << " cycles/s overall; worst deadline slack " << s.deadline_slack_ns << " ns\n";
     return 0;
   } catch (const lockworm::bridge::SceneError& e) {
     std::cerr << "lockworm: error: " << e.what() << '\n';

@@ -34,17 +34,50 @@ check "run without --out is an error" "[ $? -ne 0 ]"
 out="$work/good"
 "$bin" run "$data/short-crawl.json" --out "$out" -q
 check "good scene exits 0" "[ $? -eq 0 ]"
-for key in sim_seconds wall_seconds realtime_factor distance_mm speed_mm_per_s frequency_hz wavelength_body_lengths; do
+for key in sim_seconds distance_mm speed_mm_per_s frequency_hz wavelength_body_lengths; do
   check "summary has $key" "grep -q '\"$key\"' '$out/summary.json'"
 done
+check "summary holds no wall-clock figures" "! grep -q 'wall_seconds\|realtime_factor' '$out/summary.json'"
+cp -r "$out" "$work/good-first"
 check "trajectory has header + 11 frames" "[ \$(wc -l < '$out/trajectory.csv') -eq 12 ]"
 check "resolved scene written" "grep -q '\"rings\": 13' '$out/scene.resolved.json'"
 # Rerun into the same folder: replaced, not refused.
 "$bin" run "$data/short-crawl.json" --out "$out" -q
 check "rerun replaces an earlier output" "[ $? -eq 0 ]"
+check "same scene twice gives identical files" "diff -r '$work/good-first' '$out' >/dev/null"
 mkdir -p "$work/precious" && echo keep >"$work/precious/notes.txt"
 "$bin" run "$data/short-crawl.json" --out "$work/precious" -q 2>/dev/null
 check "refuses to replace a folder that is not a lockworm output" "[ $? -ne 0 ] && [ -f '$work/precious/notes.txt' ]"
+
+# Neural scenes: the closed loop on each backend.
+expect_error bad-neural-dt.json "driver.neural_dt_s: must be a whole multiple of solver.dt_s"
+for b in rtl hls float; do
+  "$bin" run "$data/neural-short.json" --out "$work/n-$b" --backend $b -q
+  check "neural scene on $b exits 0" "[ $? -eq 0 ]"
+done
+for f in trajectory.csv neurons.csv muscles.csv; do
+  check "rtl and hls give identical $f" "cmp -s '$work/n-rtl/$f' '$work/n-hls/$f'"
+done
+check "float differs from the fixed-point engines" "! cmp -s '$work/n-float/neurons.csv' '$work/n-hls/neurons.csv'"
+for key in backend circuit neural_steps rtl_cycles_per_step deadline_slack_ns saturations; do
+  check "neural summary has $key" "grep -q '\"$key\"' '$work/n-rtl/summary.json'"
+done
+check "neurons.csv has a row per neural step" "[ \$(wc -l < '$work/n-rtl/neurons.csv') -eq 51 ]"
+"$bin" run "$data/neural-short.json" --out "$work/n-rtl2" --backend rtl -q
+check "same neural scene twice gives identical files" "diff -r '$work/n-rtl' '$work/n-rtl2' >/dev/null"
+# The end of an rtl run reports cycles, wall time and cycles per second.
+"$bin" run "$data/neural-short.json" --out "$work/n-rtl3" --backend rtl >"$work/stdout" 2>&1
+check "rtl run prints engine cycles" "grep -q 'engine cycles simulated' '$work/stdout'"
+# A waveform for a window only.
+"$bin" run "$data/neural-short.json" --out "$work/n-tr" --backend rtl -q --trace "$work/w.fst" --trace-window 0.01:0.02
+check "--trace writes the FST" "[ -s '$work/w.fst' ] && [ ! -e '$work/w.fst.partial' ]"
+"$bin" run "$data/neural-short.json" --out "$work/n-tr2" --backend hls -q --trace "$work/x.fst" 2>"$work/stderr"
+check "--trace on hls is refused" "[ $? -eq 2 ] && grep -qF 'needs the rtl backend' '$work/stderr' && [ ! -e '$work/n-tr2' ]"
+"$bin" run "$data/neural-short.json" --out "$work/n-tw" --trace "$work/y.fst" --trace-window 5:1 -q 2>"$work/stderr"
+check "a bad --trace-window is refused" "[ $? -eq 2 ] && grep -qF -- '--trace-window' '$work/stderr'"
+# A hung engine ends the run with an error naming the step; nothing is left.
+expect_error neural-hang.json "neural step 20"
+expect_error neural-deadline.json "driver.require_realtime_hardware"
 
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
