@@ -49,3 +49,53 @@ void BM_NeuralStep(benchmark::State& st) {
 BENCHMARK(BM_NeuralStep)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// Closed loop: one neural step and its physics step (both 1 ms) of the
+// default body (seed2014, 25 rings, lying on its left side) per iteration.
+//  - BM_ClosedLoop/<backend>/<circuit>: backend 0 float, 1 hls, 2 rtl;
+//    circuit 0 motor-circuit, 1 connectome (skipped without the tables).
+// Counter rtf: simulated seconds per wall-clock second.
+#include <filesystem>
+
+#include "bridge/closed_loop.hpp"
+
+namespace {
+
+void BM_ClosedLoop(benchmark::State& st) {
+  using namespace lockworm;
+  const int kind = static_cast<int>(st.range(0));
+  const bool connectome = st.range(1) == 1;
+  const std::filesystem::path dir = LOCKWORM_CONNECTOME_DIR;
+  if (connectome && !std::filesystem::is_directory(dir)) {
+    st.SkipWithError("connectome tables not found (LOCKWORM_CONNECTOME_DIR)");
+    return;
+  }
+  const physics::ModelParams params;
+  const physics::Model model = physics::Model::worm(params);
+  physics::Pose pose;
+  pose.side = physics::LyingSide::left;
+  physics::State state = model.initial_state(pose);
+  physics::Stepper stepper(model);
+  const neural::Circuit circuit = connectome ? neural::connectome_circuit(dir) : neural::motor_circuit();
+  std::unique_ptr<neural::NeuralBackend> backend;
+  if (kind == 0) backend = neural::make_float_backend(circuit.network, params.dt);
+  if (kind == 1)
+    backend = std::make_unique<neural::FixedPointBackend>("hls", std::make_unique<hls::HlsHostPort>(),
+                                                          circuit.network, params.dt);
+  if (kind == 2)
+    backend = std::make_unique<neural::FixedPointBackend>("rtl", std::make_unique<neural::RtlHostPort>(),
+                                                          circuit.network, params.dt);
+  neural::SensoryParams sp;
+  sp.stretch_gain_mV = 500.0;
+  sp.command_mV = 60.0;
+  const neural::SensoryEncoder encoder(model, circuit, sp);
+  neural::ClosedLoop loop(model, state, stepper, *backend, encoder, neural::LoopSettings{1, 2000.0});
+  for (int k = 0; k < 200; ++k) loop.advance();  // contacts established, circuit running
+  for (auto _ : st) loop.advance();
+  st.SetLabel(std::string(kind == 0 ? "float/" : kind == 1 ? "hls/" : "rtl/") + circuit.name);
+  st.counters["rtf"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * params.dt, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClosedLoop)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(300);
+
+}  // namespace
