@@ -78,6 +78,9 @@ check "a bad --trace-window is refused" "[ $? -eq 2 ] && grep -qF -- '--trace-wi
 # A hung engine ends the run with an error naming the step; nothing is left.
 expect_error neural-hang.json "neural step 20"
 expect_error neural-deadline.json "driver.require_realtime_hardware"
+"$bin" run "$data/neural-slow-clock.json" --out "$work/n-slow" -q 2>"$work/stderr"
+check "a missed deadline is a warning by default" "[ $? -eq 0 ] && grep -qF 'warning: neural step 1 needs' '$work/stderr'"
+check "the summary reports the negative slack" "grep -q '\"deadline_slack_ns\": -' '$work/n-slow/summary.json'"
 
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
