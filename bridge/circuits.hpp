@@ -10,7 +10,7 @@
 //    field anterior to them; AVB drives the B-type neurons, AVA the A-type,
 //    through gap junctions.
 //  - connectome: the full somatic nervous system (bridge/connectome.hpp),
-//    its DB/VB neurons bistable and proprioceptive as in the motor circuit,
+//    its DB/VB/DA/VA neurons bistable and proprioceptive as in the motor circuit,
 //    touch on ALM/AVM/PLM.
 #pragma once
 
