@@ -57,6 +57,7 @@ BENCHMARK(BM_NeuralStep)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMic
 // Counter rtf: simulated seconds per wall-clock second.
 #include <filesystem>
 
+#include "bridge/backends.hpp"
 #include "bridge/closed_loop.hpp"
 
 namespace {
@@ -77,14 +78,8 @@ void BM_ClosedLoop(benchmark::State& st) {
   physics::State state = model.initial_state(pose);
   physics::Stepper stepper(model);
   const neural::Circuit circuit = connectome ? neural::connectome_circuit(dir) : neural::motor_circuit();
-  std::unique_ptr<neural::NeuralBackend> backend;
-  if (kind == 0) backend = neural::make_float_backend(circuit.network, params.dt);
-  if (kind == 1)
-    backend = std::make_unique<neural::FixedPointBackend>("hls", std::make_unique<hls::HlsHostPort>(),
-                                                          circuit.network, params.dt);
-  if (kind == 2)
-    backend = std::make_unique<neural::FixedPointBackend>("rtl", std::make_unique<neural::RtlHostPort>(),
-                                                          circuit.network, params.dt);
+  const char* const names[] = {"float", "hls", "rtl"};
+  const auto backend = neural::make_backend(names[kind], circuit.network, params.dt);
   neural::SensoryParams sp;
   sp.stretch_gain_mV = 500.0;
   sp.command_mV = 60.0;
@@ -92,7 +87,7 @@ void BM_ClosedLoop(benchmark::State& st) {
   neural::ClosedLoop loop(model, state, stepper, *backend, encoder, neural::LoopSettings{1, 2000.0});
   for (int k = 0; k < 200; ++k) loop.advance();  // contacts established, circuit running
   for (auto _ : st) loop.advance();
-  st.SetLabel(std::string(kind == 0 ? "float/" : kind == 1 ? "hls/" : "rtl/") + circuit.name);
+  st.SetLabel(std::string(names[kind]) + "/" + circuit.name);
   st.counters["rtf"] =
       benchmark::Counter(static_cast<double>(st.iterations()) * params.dt, benchmark::Counter::kIsRate);
 }

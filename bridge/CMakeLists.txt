@@ -33,8 +33,9 @@ if(LOCKWORM_SANITIZE)
   target_compile_options(lockworm_rtl_model PRIVATE -fno-sanitize=alignment)
 endif()
 
-# The host-port driver of that model (the `rtl` backend's core).
-add_library(lockworm_rtl STATIC rtl_host_port.cpp)
+# The host-port driver of that model, and the backend factory (rtl, hls,
+# float by name).
+add_library(lockworm_rtl STATIC rtl_host_port.cpp backends.cpp)
 target_include_directories(lockworm_rtl PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(lockworm_rtl SYSTEM PRIVATE ${VERILATOR_ROOT}/include)
-target_link_libraries(lockworm_rtl PUBLIC lockworm_hls PRIVATE lockworm_rtl_model lockworm_warnings)
+target_link_libraries(lockworm_rtl PUBLIC lockworm_hls lockworm_neural PRIVATE lockworm_rtl_model lockworm_warnings)

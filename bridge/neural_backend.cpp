@@ -1,7 +1,6 @@
 #include "bridge/neural_backend.hpp"
 
 #include <cmath>
-#include <limits>
 
 namespace lockworm::neural {
 namespace {

@@ -15,6 +15,7 @@ RtlHostPort::RtlHostPort(const RtlOptions& options)
   context_->randSeed(options.seed);
   if (!options.trace_fst.empty()) context_->traceEverOn(true);
   top_ = std::make_unique<Vlw_engine>(context_.get(), "lw_engine");
+  tracing_ = options.tracing;
   if (!options.trace_fst.empty()) {
     trace_ = std::make_unique<VerilatedFstC>();
     top_->trace(trace_.get(), 99);

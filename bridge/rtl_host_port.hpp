@@ -22,6 +22,7 @@ struct RtlOptions {
   int rand_reset = 0;
   int seed = 1;
   std::string trace_fst;   // empty: no waveform
+  bool tracing = true;     // the initial set_tracing() state
   // Cycles step() waits for done before it gives up; 0 = the worst case the
   // cycle formula allows at full capacity.
   uint64_t cycle_budget = 0;

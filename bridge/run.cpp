@@ -6,8 +6,8 @@
 #include <iomanip>
 #include <system_error>
 
+#include "bridge/backends.hpp"
 #include "bridge/closed_loop.hpp"
-#include "bridge/rtl_host_port.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
 #include "physics/sine_driver.hpp"
@@ -101,20 +101,11 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
     throw SceneError(scene.source + ": driver.fault_hang_at_step: needs the rtl or hls backend (float has no engine)");
   if (!options.trace_fst.empty() && backend != "rtl")
     throw SceneError("--trace: needs the rtl backend (this run uses " + backend + ")");
-  if (backend == "float") {
-    rig->backend = neural::make_float_backend(rig->circuit.network, nd.neural_dt);
-  } else if (backend == "hls") {
-    rig->backend = std::make_unique<neural::FixedPointBackend>("hls", std::make_unique<hls::HlsHostPort>(),
-                                                               rig->circuit.network, nd.neural_dt);
-  } else {
-    neural::RtlOptions ro;
-    ro.trace_fst = options.trace_fst;
-    auto port = std::make_unique<neural::RtlHostPort>(ro);
-    rig->rtl = port.get();
-    rig->rtl->set_tracing(false);  // configuration is not part of the window
-    rig->backend = std::make_unique<neural::FixedPointBackend>("rtl", std::move(port), rig->circuit.network,
-                                                               nd.neural_dt);
-  }
+  neural::RtlOptions ro;
+  ro.trace_fst = options.trace_fst;
+  ro.tracing = false;  // configuration is not part of the window
+  rig->backend = neural::make_backend(backend, rig->circuit.network, nd.neural_dt, ro);
+  rig->rtl = neural::rtl_port(*rig->backend);
   neural::SensoryParams sp;
   sp.stretch_gain_mV = nd.stretch_gain_mV;
   sp.command_mV = nd.command_mV;

@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "bridge/closed_loop.hpp"
-#include "bridge/rtl_host_port.hpp"
+#include "bridge/backends.hpp"
 #include "physics/params.hpp"
 #include "physics/sine_driver.hpp"
 
@@ -19,12 +19,7 @@ namespace {
 enum class Kind { rtl, hls, flt };
 
 std::unique_ptr<NeuralBackend> backend(Kind kind, const Network& net, double dt) {
-  switch (kind) {
-    case Kind::rtl: return std::make_unique<FixedPointBackend>("rtl", std::make_unique<RtlHostPort>(), net, dt);
-    case Kind::hls: return std::make_unique<FixedPointBackend>("hls", std::make_unique<hls::HlsHostPort>(), net, dt);
-    case Kind::flt: return make_float_backend(net, dt);
-  }
-  return nullptr;
+  return make_backend(kind == Kind::rtl ? "rtl" : kind == Kind::hls ? "hls" : "float", net, dt);
 }
 
 // One closed-loop world: the seed body lying on its left side.

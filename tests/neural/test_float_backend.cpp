@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bridge/neural_backend.hpp"
+#include "tests/neural/single_neuron.hpp"
 #include "hls/lw_host_port.hpp"
 
 namespace lockworm::neural {
@@ -24,12 +25,7 @@ double logistic(double v, const Network& net) {
   return 1.0 / (1.0 + std::exp(-(v - net.sigmoid_half_mV) / net.sigmoid_slope_mV));
 }
 
-Network single(double c_pF, double g_nS, double rest_mV) {
-  Network net;
-  net.muscle_count = 0;
-  net.neurons.push_back({"A", NeuronModel::graded, c_pF, g_nS, rest_mV});
-  return net;
-}
+using test::single_neuron;
 
 TEST(FloatBackend, IdentityAndInitialState) {
   Network net;
@@ -79,7 +75,7 @@ TEST(FloatBackend, StartsFromTheStateCompileLoads) {
 
 TEST(FloatBackend, LeakRelaxesByTheExactRecurrence) {
   const double dt = 1e-3;
-  const Network net = single(1.0, 0.1, -60.0);
+  const Network net = single_neuron(1.0, 0.1, -60.0);
   const double k = dt * 0.1 / 1.0 * 1e3;  // dt*gL/C
   const auto b = make_float_backend(net, dt);
   double v = -60.0;
@@ -126,7 +122,7 @@ TEST(FloatBackend, GapPairEqualisesByTheExactLaw) {
 }
 
 TEST(FloatBackend, BistableHysteresisAndExactOutput) {
-  Network net = single(1.0, 0.5, -40.0);
+  Network net = single_neuron(1.0, 0.5, -40.0);
   net.neurons[0].model = NeuronModel::bistable;
   net.neurons[0].on_mV = -20.0;
   net.neurons[0].off_mV = -30.0;
@@ -153,7 +149,7 @@ TEST(FloatBackend, BistableHysteresisAndExactOutput) {
 
   // The thresholds are inclusive. With k_L = 1 a step lands exactly on
   // rest + drive, so V can be put exactly on a threshold.
-  Network edge = single(1.0, 1.0, -40.0);
+  Network edge = single_neuron(1.0, 1.0, -40.0);
   edge.neurons[0].model = NeuronModel::bistable;
   edge.neurons[0].on_mV = -20.0;
   edge.neurons[0].off_mV = -30.0;
@@ -172,7 +168,7 @@ TEST(FloatBackend, BistableHysteresisAndExactOutput) {
 
 TEST(FloatBackend, GradedOutputIsTheExactLogistic) {
   // Not the engine's table: that would give s at the bin centre, -19.5 mV.
-  Network net = single(1.0, 0.1, -20.0);
+  Network net = single_neuron(1.0, 0.1, -20.0);
   net.muscle_count = 1;
   net.muscle_tau_s = 1e-3;
   net.muscle.push_back({0, 0, 1.0});
@@ -182,7 +178,7 @@ TEST(FloatBackend, GradedOutputIsTheExactLogistic) {
 }
 
 TEST(FloatBackend, MuscleLowPassFollowsTheRecurrenceAndClamps) {
-  Network net = single(1.0, 0.0, 50.0);
+  Network net = single_neuron(1.0, 0.0, 50.0);
   net.neurons.push_back({"B", NeuronModel::graded, 1.0, 0.0, -60.0});
   net.muscle_count = 3;
   net.muscle_tau_s = 0.1;
@@ -240,7 +236,7 @@ TEST(FloatBackend, NeuronsReadTheOldStateAndMusclesTheNew) {
 }
 
 TEST(FloatBackend, RejectsInvalidModelsButNotFormatLimits) {
-  const Network ok = single(1.0, 0.1, -60.0);
+  const Network ok = single_neuron(1.0, 0.1, -60.0);
   EXPECT_THROW(make_float_backend(ok, 0.0), NetworkError);
   EXPECT_THROW(make_float_backend(ok, -1e-3), NetworkError);
   Network bad = ok;
@@ -269,7 +265,7 @@ TEST(FloatBackend, RejectsInvalidModelsButNotFormatLimits) {
 
   // What only the fixed formats cannot hold is accepted: the reference must
   // be able to run the networks whose saturation it is used to study.
-  Network wide = single(1.0, 0.1, -200.0);  // beyond Q7.8
+  Network wide = single_neuron(1.0, 0.1, -200.0);  // beyond Q7.8
   wide.neurons.resize(hls::kMaxNeurons + 1, wide.neurons[0]);
   EXPECT_THROW(compile(wide, 1e-3), NetworkError);
   const auto b = make_float_backend(wide, 1e-3);

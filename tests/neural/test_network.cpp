@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "bridge/network.hpp"
+#include "tests/neural/single_neuron.hpp"
 #include "hls/lw_host_port.hpp"
 
 namespace lockworm::neural {
@@ -22,16 +23,11 @@ double v_mV(const hls::EngineState& s, int i) { return from_v(s.v[i]); }
 // format's steady-state precision (docs/neural-engine.md).
 double dead_band_mV(double k) { return (0.5 / k + 1.0) / 256.0; }
 
-Network single(double c_pF, double g_nS, double rest_mV) {
-  Network net;
-  net.muscle_count = 0;
-  net.neurons.push_back({"A", NeuronModel::graded, c_pF, g_nS, rest_mV});
-  return net;
-}
+using test::single_neuron;
 
 TEST(NetworkDynamics, LeakRelaxesLikeForwardEuler) {
   const double dt = 1e-3;  // tau = C/gL = 10 ms
-  Network net = single(1.0, 0.1, -60.0);
+  Network net = single_neuron(1.0, 0.1, -60.0);
   CompiledNetwork img = compile(net, dt);
   img.state->v[0] = to_v(0.0);
   const double k = dt * 0.1 / 1.0 * 1e3;
@@ -49,7 +45,7 @@ TEST(NetworkDynamics, LeakRelaxesLikeForwardEuler) {
 }
 
 TEST(NetworkDynamics, ExternalDriveShiftsTheRestingPotential) {
-  Network net = single(1.0, 0.1, -60.0);
+  Network net = single_neuron(1.0, 0.1, -60.0);
   CompiledNetwork img = compile(net, 1e-3);
   img.state->i_ext[0] = to_v(25.0);  // I/gL = 25 mV
   for (int n = 0; n < 400; ++n) hls::engine_step(*img.config, *img.state);
@@ -105,7 +101,7 @@ TEST(NetworkDynamics, InhibitorySynapsePullsTowardsItsReversal) {
 }
 
 TEST(NetworkDynamics, BistableNeuronHasHysteresis) {
-  Network net = single(1.0, 0.5, -40.0);
+  Network net = single_neuron(1.0, 0.5, -40.0);
   net.neurons[0].model = NeuronModel::bistable;
   net.neurons[0].on_mV = -20.0;
   net.neurons[0].off_mV = -30.0;
@@ -128,7 +124,7 @@ TEST(NetworkDynamics, BistableNeuronHasHysteresis) {
 }
 
 TEST(NetworkDynamics, MuscleLowPassAndClamps) {
-  Network net = single(1.0, 0.0, 50.0);  // output s(50 mV) ~ 1
+  Network net = single_neuron(1.0, 0.0, 50.0);  // output s(50 mV) ~ 1
   net.muscle_count = 2;
   net.muscle_tau_s = 0.1;
   net.theta_max = 0.8;
@@ -150,7 +146,7 @@ TEST(NetworkDynamics, MuscleLowPassAndClamps) {
 }
 
 TEST(NetworkCompile, RejectsWhatTheFormatsCannotHold) {
-  Network net = single(1.0, 0.1, -60.0);
+  Network net = single_neuron(1.0, 0.1, -60.0);
   EXPECT_THROW(
       {
         try {
