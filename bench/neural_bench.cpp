@@ -81,7 +81,7 @@ void BM_ClosedLoop(benchmark::State& st) {
   const char* const names[] = {"float", "hls", "rtl"};
   const auto backend = neural::make_backend(names[kind], circuit.network, params.dt);
   neural::SensoryParams sp;
-  sp.stretch_gain_mV = 500.0;
+  sp.stretch_gain_mV = 110.0;
   sp.command_mV = 60.0;
   const neural::SensoryEncoder encoder(model, circuit, sp);
   neural::ClosedLoop loop(model, state, stepper, *backend, encoder, neural::LoopSettings{1, 2000.0});

@@ -1,7 +1,9 @@
 #include "bridge/circuits.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
 
 #include "bridge/connectome.hpp"
 #include "bridge/csv.hpp"
@@ -12,7 +14,7 @@ namespace {
 
 // Membrane: C = 1 pF, gL = 0.1 nS (tau = 10 ms), rest -35 mV. The B- and
 // A-type neurons are bistable between -30 and -20 mV: a command drive
-// brings them into that band, where their own side's stretch decides.
+// brings them into that band, where the bend ahead of them decides.
 constexpr double kOn = -20.0;
 constexpr double kOff = -30.0;
 
@@ -37,10 +39,14 @@ int muscle(const char* quadrant, int number) {
 }  // namespace
 
 Circuit motor_circuit(const MotorCircuitOptions& options) {
-  if (options.units < 1 || options.units > 24)
-    throw NetworkError("motor circuit: units = " + std::to_string(options.units) + "; allowed 1 .. 24");
+  if (options.units < 2 || options.units > 24)
+    throw NetworkError("motor circuit: units = " + std::to_string(options.units) + "; allowed 2 .. 24");
   if (!(options.field_body_lengths > 0.0 && options.field_body_lengths <= 1.0))
     throw NetworkError("motor circuit: field_body_lengths must be in (0, 1]");
+  if (!(options.oscillator_tau_s >= 0.05 && options.oscillator_tau_s <= 20.0))
+    throw NetworkError("motor circuit: oscillator_tau_s must be in [0.05, 20] s");
+  if (!(options.muscle_tau_s > 0.0 && options.muscle_tau_s <= 10.0))
+    throw NetworkError("motor circuit: muscle_tau_s must be in (0, 10] s");
   Circuit c;
   c.name = "motor-circuit";
   Network& net = c.network;
@@ -49,7 +55,7 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
   net.sigmoid_half_mV = -25.0;
   net.sigmoid_slope_mV = 3.0;
   net.theta_max = 1.0;
-  net.muscle_tau_s = 0.1;
+  net.muscle_tau_s = options.muscle_tau_s;
 
   // Command interneurons: 5 pF so that their many gap junctions keep the
   // per-step gain below one at 1 ms.
@@ -58,27 +64,78 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
   c.forward_command = {avb};
   c.backward_command = {ava};
 
+  // Half-centre oscillator. OSCD and OSCV rest at -10 mV, above their latch's
+  // on threshold, so whichever is not held down by the other is on; the one
+  // that is on charges its slow neuron (tau = oscillator_tau_s), whose
+  // inhibition finally pushes it below its off threshold and releases the
+  // other. OSCD starts on, which gives the first bend its side.
+  const int osc_d = add(net, "OSCD", NeuronModel::bistable);
+  const int osc_v = add(net, "OSCV", NeuronModel::bistable);
+  const int slow_d = add(net, "SLOWD", NeuronModel::graded);
+  const int slow_v = add(net, "SLOWV", NeuronModel::graded);
+  net.neurons[static_cast<std::size_t>(osc_d)].initially_on = true;
+  const double slow_leak_nS = 1e-3 / options.oscillator_tau_s;  // 1 pF over tau
+  for (int o : {osc_d, osc_v}) net.neurons[static_cast<std::size_t>(o)].rest_mV = -10.0;
+  for (int o : {slow_d, slow_v}) net.neurons[static_cast<std::size_t>(o)].leak_nS = slow_leak_nS;
+  net.chemical.push_back({osc_d, osc_v, SynapseClass::inhibitory, 0.2});
+  net.chemical.push_back({osc_v, osc_d, SynapseClass::inhibitory, 0.2});
+  net.chemical.push_back({osc_d, slow_d, SynapseClass::excitatory, slow_leak_nS});
+  net.chemical.push_back({osc_v, slow_v, SynapseClass::excitatory, slow_leak_nS});
+  net.chemical.push_back({slow_d, osc_d, SynapseClass::inhibitory, 0.1});
+  net.chemical.push_back({slow_v, osc_v, SynapseClass::inhibitory, 0.1});
+  // The oscillator's dorsal half turns a dorsal motor neuron on and the
+  // ventral one off, and vice versa; a neuron only latches when its command
+  // has brought it into its band, so the head unit follows for forward
+  // crawling and the tail unit for backward.
+  const auto follow_oscillator = [&](int dorsal, int ventral) {
+    constexpr double kDrive = 0.1;  // nS
+    net.chemical.push_back({osc_d, dorsal, SynapseClass::excitatory, kDrive});
+    net.chemical.push_back({osc_v, dorsal, SynapseClass::inhibitory, kDrive});
+    net.chemical.push_back({osc_v, ventral, SynapseClass::excitatory, kDrive});
+    net.chemical.push_back({osc_d, ventral, SynapseClass::inhibitory, kDrive});
+  };
+
+  // Touch receptors and their route to the command interneurons.
+  const int alm = add(net, "ALM", NeuronModel::graded);
+  const int avm = add(net, "AVM", NeuronModel::graded);
+  const int plm = add(net, "PLM", NeuronModel::graded);
+  // At -45 mV their output is ~0.1 %: an untouched worm's commands are unchanged.
+  for (int t : {alm, avm, plm}) net.neurons[static_cast<std::size_t>(t)].rest_mV = -45.0;
+  for (int t : {alm, avm}) {
+    c.touch.push_back({t, TouchRegion::anterior});
+    net.chemical.push_back({t, ava, SynapseClass::excitatory, 1.0});
+    net.chemical.push_back({t, avb, SynapseClass::inhibitory, 1.0});
+  }
+  c.touch.push_back({plm, TouchRegion::posterior});
+  net.chemical.push_back({plm, avb, SynapseClass::excitatory, 1.0});
+  net.chemical.push_back({plm, ava, SynapseClass::inhibitory, 1.0});
+
   const int units = options.units;
   const double field = options.field_body_lengths;
   for (int u = 0; u < units; ++u) {
     const std::string tag = "_u" + std::to_string(u + 1);
     const int db = add(net, "DB" + tag, NeuronModel::bistable);
-    // The body starts straight and symmetric; the head unit's dorsal B-type
-    // neuron starts on so that the first bend has a side.
-    if (u == 0) {
-      net.neurons[static_cast<std::size_t>(db)].initially_on = true;
-      net.neurons[static_cast<std::size_t>(db)].initial_mV = 0.5 * (kOn + kOff);
-    }
     const int vb = add(net, "VB" + tag, NeuronModel::bistable);
     const int da = add(net, "DA" + tag, NeuronModel::bistable);
     const int va = add(net, "VA" + tag, NeuronModel::bistable);
     const int dd = add(net, "DD" + tag, NeuronModel::graded);
     const int vd = add(net, "VD" + tag, NeuronModel::graded);
-    const double at = (u + 0.5) / units;
-    c.proprioceptors.push_back({db, false, at, std::min(1.0, at + field)});
-    c.proprioceptors.push_back({vb, true, at, std::min(1.0, at + field)});
-    c.proprioceptors.push_back({da, false, std::max(0.0, at - field), at});
-    c.proprioceptors.push_back({va, true, std::max(0.0, at - field), at});
+    const double front = static_cast<double>(u) / units;
+    const double back = static_cast<double>(u + 1) / units;
+    // A dorsal neuron senses the ventral side's stretch (a dorsal bend) ahead
+    // of its unit, a ventral neuron the dorsal side's.
+    if (u == 0) {
+      follow_oscillator(db, vb);
+    } else {
+      c.proprioceptors.push_back({db, true, std::max(0.0, front - field), front});
+      c.proprioceptors.push_back({vb, false, std::max(0.0, front - field), front});
+    }
+    if (u == units - 1) {
+      follow_oscillator(da, va);
+    } else {
+      c.proprioceptors.push_back({da, true, back, std::min(1.0, back + field)});
+      c.proprioceptors.push_back({va, false, back, std::min(1.0, back + field)});
+    }
 
     // Commands reach their motor neurons through gap junctions (half of the
     // command's depolarisation at equal conductance).
@@ -137,16 +194,72 @@ Circuit connectome_circuit(const std::filesystem::path& dir) {
     n.model = NeuronModel::bistable;
     n.on_mV = kOn;
     n.off_mV = kOff;
+    // The motor circuit's rule: copy the bend ahead in the direction of
+    // travel (a dorsal neuron senses the ventral side's stretch).
     const double at = position(n.name);
     const int id = static_cast<int>(i);
-    if (db || vb) c.proprioceptors.push_back({id, vb, at, std::min(1.0, at + field)});
-    else c.proprioceptors.push_back({id, va, std::max(0.0, at - field), at});
+    if (db || vb) c.proprioceptors.push_back({id, db, std::max(0.0, at - field), at});
+    else c.proprioceptors.push_back({id, da, at, std::min(1.0, at + field)});
   }
   for (const char* name : {"ALML", "ALMR", "AVM"}) c.touch.push_back({net.find(name), TouchRegion::anterior});
   for (const char* name : {"PLML", "PLMR"}) c.touch.push_back({net.find(name), TouchRegion::posterior});
   c.forward_command = {net.find("AVBL"), net.find("AVBR")};
   c.backward_command = {net.find("AVAL"), net.find("AVAR")};
   return c;
+}
+
+namespace {
+
+// A neuron belongs to a class when its name is the class followed only by
+// side letters (L, R, D, V), digits or a motor-circuit unit tag (_u<k>).
+bool in_class(const std::string& name, const std::string& cls) {
+  if (name.size() < cls.size() || name.compare(0, cls.size(), cls) != 0) return false;
+  std::string rest = name.substr(cls.size());
+  if (rest.rfind("_u", 0) == 0) rest = rest.substr(2);
+  return std::all_of(rest.begin(), rest.end(),
+                     [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)) || std::strchr("LRDV", ch); });
+}
+
+}  // namespace
+
+std::vector<std::string> ablate(Circuit& c, const std::vector<std::string>& names) {
+  Network& net = c.network;
+  std::vector<bool> gone(net.neurons.size(), false);
+  for (const std::string& entry : names) {
+    bool found = false;
+    for (std::size_t i = 0; i < net.neurons.size(); ++i)
+      if (net.neurons[i].name == entry || in_class(net.neurons[i].name, entry)) found = gone[i] = true;
+    if (!found) throw NetworkError("'" + entry + "' names no neuron or neuron class of the " + c.name + " circuit");
+  }
+  std::vector<int> renumber(net.neurons.size(), -1);
+  std::vector<Neuron> kept;
+  std::vector<std::string> removed;
+  for (std::size_t i = 0; i < net.neurons.size(); ++i) {
+    if (gone[i]) {
+      removed.push_back(net.neurons[i].name);
+    } else {
+      renumber[i] = static_cast<int>(kept.size());
+      kept.push_back(net.neurons[i]);
+    }
+  }
+  const auto alive = [&](int id) { return renumber[static_cast<std::size_t>(id)] >= 0; };
+  const auto to = [&](int id) { return renumber[static_cast<std::size_t>(id)]; };
+  net.neurons = std::move(kept);
+  std::erase_if(net.chemical, [&](const ChemicalSynapse& s) { return !alive(s.pre) || !alive(s.post); });
+  for (ChemicalSynapse& s : net.chemical) s = {to(s.pre), to(s.post), s.cls, s.conductance_nS};
+  std::erase_if(net.gap, [&](const GapJunction& g) { return !alive(g.a) || !alive(g.b); });
+  for (GapJunction& g : net.gap) g = {to(g.a), to(g.b), g.conductance_nS};
+  std::erase_if(net.muscle, [&](const NeuromuscularJunction& m) { return !alive(m.neuron); });
+  for (NeuromuscularJunction& m : net.muscle) m.neuron = to(m.neuron);
+  std::erase_if(c.proprioceptors, [&](const Proprioceptor& p) { return !alive(p.neuron); });
+  for (Proprioceptor& p : c.proprioceptors) p.neuron = to(p.neuron);
+  std::erase_if(c.touch, [&](const TouchSensor& t) { return !alive(t.neuron); });
+  for (TouchSensor& t : c.touch) t.neuron = to(t.neuron);
+  for (std::vector<int>* command : {&c.forward_command, &c.backward_command}) {
+    std::erase_if(*command, [&](int id) { return !alive(id); });
+    for (int& id : *command) id = to(id);
+  }
+  return removed;
 }
 
 }  // namespace lockworm::neural

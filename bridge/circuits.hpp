@@ -1,17 +1,32 @@
 // The circuits a scene can run on a neural backend, with what the bridge
 // needs to know about them besides the network: which neurons sense body
 // stretch (and where), which sense touch, and which carry the command drive.
-//  - motor-circuit: written by the project from Boyle, Berri & Cohen 2012
-//    (Front. Comput. Neurosci. 6:10): units along the body, each with a
-//    dorsal and a ventral B-type (forward) and A-type (backward) bistable
-//    motor neuron that excites its side's muscles and, through a D-type
-//    GABAergic neuron, relaxes the opposite side; B-type neurons sense the
-//    stretch of their own side over a field posterior to them, A-type over a
-//    field anterior to them; AVB drives the B-type neurons, AVA the A-type,
-//    through gap junctions.
+//  - motor-circuit: written by the project from published descriptions.
+//    Units along the body (Boyle, Berri & Cohen 2012, Front. Comput.
+//    Neurosci. 6:10), each with a dorsal and a ventral B-type (forward) and
+//    A-type (backward) bistable motor neuron that excites its side's muscles
+//    and, through a D-type GABAergic neuron, relaxes the opposite side. AVB
+//    brings the B-type neurons, AVA the A-type, into their bistable band
+//    through gap junctions. The rhythm comes from a half-centre oscillator
+//    (OSCD/OSCV, each tiring through a slow neuron SLOWD/SLOWV) that drives
+//    the head unit's B-type and the tail unit's A-type neurons, standing in
+//    for the head's rhythm generators (Fouad et al. 2018, eLife 7:e29913).
+//    Each other unit copies the bend just ahead of it in the direction of
+//    travel: a B-type neuron is excited by the opposite side's stretch over a
+//    field anterior to its unit, i.e. by a bend towards its own side there
+//    (anterior-to-posterior proprioceptive coupling, Wen et al. 2012, Neuron
+//    76:750); an A-type neuron likewise over a field posterior to its unit.
+//    Gentle touch: ALM/AVM (anterior) excite AVA and inhibit AVB, PLM
+//    (posterior) the reverse (Chalfie et al. 1985's touch circuit, without
+//    its AVD/PVC relays), so a touch to the head reverses a forward crawl.
+//    A BBC-style loop, where each unit senses its own side's stretch
+//    posterior to it, chatters at ~25 Hz on this body, which answers a
+//    muscle command within ~10 ms; it needs the slow, drag-dominated body
+//    of their model to oscillate at worm frequencies.
 //  - connectome: the full somatic nervous system (bridge/connectome.hpp),
-//    its DB/VB/DA/VA neurons bistable and proprioceptive as in the motor circuit,
-//    touch on ALM/AVM/PLM.
+//    its DB/VB/DA/VA neurons bistable and proprioceptive by the same rule,
+//    touch on ALM/AVM/PLM. It has no oscillator added: whatever rhythm it
+//    shows is its own.
 #pragma once
 
 #include <filesystem>
@@ -47,9 +62,23 @@ struct Circuit {
 struct MotorCircuitOptions {
   int units = 12;                   // BBC 2012 use 12 units
   double field_body_lengths = 0.1;  // length of each receptive field
+  // Time constant of the oscillator's slow neurons: it sets the rhythm
+  // (2.5 s gives about 0.55 Hz, the crawling frequency range of the worm).
+  double oscillator_tau_s = 2.5;
+  // Low-pass of muscle activation: how long a bend takes to build, and so
+  // the delay from unit to unit that sets the wavelength.
+  double muscle_tau_s = 0.2;
 };
 Circuit motor_circuit(const MotorCircuitOptions& options = {});
 
 Circuit connectome_circuit(const std::filesystem::path& dir);
+
+// Laser ablation: removes the named neurons, each given by its name or its
+// class (the name without a trailing side/number: "AVB" for AVBL and AVBR,
+// "DB" for DB01..DB07 or DB_u1..DB_u12), with every synapse, gap junction,
+// neuromuscular junction, sensor and command role they had. Returns the
+// removed neurons' names; throws NetworkError naming the first entry that
+// matches no neuron.
+std::vector<std::string> ablate(Circuit& circuit, const std::vector<std::string>& names);
 
 }  // namespace lockworm::neural

@@ -51,7 +51,7 @@ void SensoryEncoder::encode(const physics::State& state, double touch_anterior_u
   segment_strain(state, dorsal, ventral);
   for (std::size_t i = 0; i < circuit_.proprioceptors.size(); ++i) {
     const Proprioceptor& p = circuit_.proprioceptors[i];
-    // Stretch of its own side relative to the opposite side: the bending
+    // Stretch of the sensed side relative to the opposite side: the bending
     // signal, without the common-mode shortening of the whole body.
     const std::vector<double>& own = p.ventral ? ventral : dorsal;
     const std::vector<double>& other = p.ventral ? dorsal : ventral;
@@ -78,7 +78,7 @@ ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physi
 void ClosedLoop::add_impulse(int neuron, double mV) { impulses_.emplace_back(neuron, mV); }
 
 void ClosedLoop::advance() {
-  encoder_.encode(state_, 0.0, 0.0, drive_);
+  encoder_.encode(state_, touch_anterior_uN_, touch_posterior_uN_, drive_);
   for (const auto& [n, mV] : impulses_) drive_[static_cast<std::size_t>(n)] += mV;
   impulses_.clear();
   for (int i = 0; i < backend_.neuron_count(); ++i) backend_.set_drive(i, drive_[static_cast<std::size_t>(i)]);

@@ -16,9 +16,9 @@
 namespace lockworm::neural {
 
 struct SensoryParams {
-  double stretch_gain_mV = 400.0;  // drive per unit of differential strain (own side - other side) / 2
-  double command_mV = 20.0;        // drive of the command interneurons (AVB forward, AVA backward)
-  double touch_gain_mV_per_uN = 5.0;
+  double stretch_gain_mV = 110.0;  // drive per unit of differential strain (sensed side - other side) / 2
+  double command_mV = 60.0;        // drive of the command interneurons (AVB forward, AVA backward)
+  double touch_gain_mV_per_uN = 20.0;
   int command = 1;                 // +1 forward (AVB), -1 backward (AVA), 0 none
 };
 
@@ -54,6 +54,12 @@ class ClosedLoop {
   // Extra drive added to one neuron's encoded input at the next neural step
   // only (stimuli, and the latency tests).
   void add_impulse(int neuron, double mV);
+  // External touch force on the anterior and posterior body (uN), sensed
+  // from the next neural step on until changed.
+  void set_touch(double anterior_uN, double posterior_uN) {
+    touch_anterior_uN_ = anterior_uN;
+    touch_posterior_uN_ = posterior_uN;
+  }
   // One neural step and the physics steps of its interval.
   void advance();
 
@@ -73,6 +79,8 @@ class ClosedLoop {
   physics::VecX applied_;
   physics::VecX next_;
   int64_t steps_ = 0;
+  double touch_anterior_uN_ = 0.0;
+  double touch_posterior_uN_ = 0.0;
 };
 
 }  // namespace lockworm::neural

@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "bridge/stimuli.hpp"
 #include "physics/body.hpp"
 #include "physics/params.hpp"
 #include "physics/sine_driver.hpp"
@@ -35,11 +37,12 @@ struct NeuralDriver {
   int command = 1;                        // +1 forward (AVB), -1 backward (AVA), 0 none
   double neural_dt = 1e-3;                // s, a whole multiple of solver.dt_s
   double muscle_gain = 2000.0;            // physics theta per unit engine theta
-  double stretch_gain_mV = 500.0;
+  double stretch_gain_mV = 110.0;
   double command_mV = 60.0;
   double fpga_clock_hz = 24e6;            // the iCE40 target's clock
   bool require_realtime_hardware = false; // a missed deadline is an error, not a warning
   std::int64_t fault_hang_at_step = 0;    // fault injection (tests): the engine hangs at this step; 0 = never
+  std::vector<std::string> ablate;        // neurons or classes removed from the circuit
 };
 
 struct Scene {
@@ -49,6 +52,7 @@ struct Scene {
   physics::SineDriverParams driver;
   NeuralDriver neural;
   RunSettings run;
+  std::vector<TouchStimulus> touches;  // stimuli[] of type "touch"
   nlohmann::json resolved;  // the scene with every default filled in
 };
 

@@ -1,15 +1,18 @@
 // The lockstep closed loop (body -> encoder -> backend -> theta -> body) on
 // every backend: the fixed one-step delay, rtl and hls bit-identical body
 // trajectories, the float reference's measured difference, determinism, and
-// the proprioceptive encoder's signs.
+// the proprioceptive encoder's signs, and the motor circuit crawling forward
+// and backward.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 
 #include "bridge/closed_loop.hpp"
 #include "bridge/backends.hpp"
+#include "physics/gait.hpp"
 #include "physics/params.hpp"
 #include "physics/sine_driver.hpp"
 
@@ -22,9 +25,10 @@ std::unique_ptr<NeuralBackend> backend(Kind kind, const Network& net, double dt)
   return make_backend(kind == Kind::rtl ? "rtl" : kind == Kind::hls ? "hls" : "float", net, dt);
 }
 
-// One closed-loop world: the seed body lying on its left side.
+// One closed-loop world: the physiological body lying on its left side, as
+// in scenes/crawl-neural.json.
 struct World {
-  physics::ModelParams params;
+  physics::ModelParams params = physics::preset_physiological();
   physics::Model model;
   physics::State state;
   physics::Stepper stepper;
@@ -33,24 +37,25 @@ struct World {
   SensoryEncoder encoder;
   ClosedLoop loop;
 
-  World(Kind kind, Circuit c, double gain = 500.0)
+  World(Kind kind, Circuit c, int command = 1)
       : model(physics::Model::worm(params)),
         state(model.initial_state(pose())),
         stepper(model),
         circuit(std::move(c)),
         engine(backend(kind, circuit.network, params.dt)),
-        encoder(model, circuit, sensory(gain)),
-        loop(model, state, stepper, *engine, encoder, LoopSettings{1, 2000.0}) {}
+        encoder(model, circuit, sensory(command)),
+        loop(model, state, stepper, *engine, encoder, LoopSettings{1, 10.0}) {}
 
   static physics::Pose pose() {
     physics::Pose p;
     p.side = physics::LyingSide::left;
     return p;
   }
-  static SensoryParams sensory(double gain) {
+  static SensoryParams sensory(int command) {
     SensoryParams s;
-    s.stretch_gain_mV = gain;
+    s.stretch_gain_mV = 110.0;
     s.command_mV = 60.0;
+    s.command = command;
     return s;
   }
 };
@@ -136,15 +141,15 @@ TEST(ClosedLoop, SameBackendTwiceIsBitIdentical) {
   EXPECT_TRUE(same_bits(a.state.x, b.state.x));
 }
 
-// Bending the body ventrally (ventral muscles contracted by the sine driver
-// restricted to one side) shortens the ventral side: the encoder then drives
-// the dorsal B-type neurons up and the ventral ones down.
+// Bending the body ventrally (ventral muscles contracted) shortens the
+// ventral side: the encoder then drives the ventral B-type neurons behind the
+// bend up (they copy it) and the dorsal ones down.
 TEST(SensoryEncoder, StretchSignsFollowTheBend) {
   World w(Kind::hls, motor_circuit());
   w.state.theta = physics::VecX::Zero(physics::kMuscleCount);
   for (int m = 0; m < physics::kMuscleCount; ++m)
     if (physics::muscle_quadrant(m) == physics::Quadrant::vl || physics::muscle_quadrant(m) == physics::Quadrant::vr)
-      w.state.theta[m] = 2000.0;
+      w.state.theta[m] = 10.0;
   for (int k = 0; k < 300; ++k) w.stepper.step(w.state);
   std::vector<double> dorsal, ventral;
   w.encoder.segment_strain(w.state, dorsal, ventral);
@@ -153,12 +158,47 @@ TEST(SensoryEncoder, StretchSignsFollowTheBend) {
   std::vector<double> drive;
   w.encoder.encode(w.state, 0.0, 0.0, drive);
   const Network& net = w.circuit.network;
-  EXPECT_GT(drive[static_cast<std::size_t>(net.find("DB_u6"))], 0.0);
-  EXPECT_LT(drive[static_cast<std::size_t>(net.find("VB_u6"))], 0.0);
+  EXPECT_LT(drive[static_cast<std::size_t>(net.find("DB_u6"))], 0.0);
+  EXPECT_GT(drive[static_cast<std::size_t>(net.find("VB_u6"))], 0.0);
   // The command drive reaches AVB only (forward).
   EXPECT_EQ(drive[static_cast<std::size_t>(net.find("AVB"))], 60.0);
   EXPECT_EQ(drive[static_cast<std::size_t>(net.find("AVA"))], 0.0);
 }
+
+// The motor circuit's gait, 6 s of closed loop on the hls backend (the rtl
+// gives the same bits, above): AVB drive gives a head-to-tail wave and
+// forward motion, AVA drive the mirror image. The bounds are the behaviour
+// wanted (a wave at the oscillator's rhythm, about 0.55 Hz, travelling the
+// right way, and a tenth of a millimetre per second or so, the worm's own
+// order), with the measured values printed for the record.
+physics::GaitMetrics crawl(int command) {
+  World w(Kind::hls, motor_circuit(), command);
+  std::vector<physics::MidlineFrame> frames;
+  for (int n = 0; n < 6000; ++n) {
+    w.loop.advance();
+    if (n % 10 != 0) continue;
+    physics::MidlineFrame f;
+    f.time = w.state.time;
+    for (const physics::Vec3& c : physics::ring_centres(w.model, w.state.x)) f.points.emplace_back(c.x(), c.y());
+    frames.push_back(std::move(f));
+  }
+  const physics::GaitMetrics g = physics::measure_gait(frames, Eigen::Vector2d(1.0, 0.0));
+  std::printf("%s: %.3f mm in 6 s, %.3f Hz, wavelength %.2f body lengths, wave direction %+.0f\n",
+              command > 0 ? "forward" : "backward", 1e3 * g.distance_m, g.frequency_hz, g.wavelength_body_lengths,
+              g.wave_direction);
+  return g;
+}
+
+void expect_crawl(const physics::GaitMetrics& g, double sign) {
+  EXPECT_GT(sign * g.distance_m, 0.2e-3) << "less than 0.2 mm in 6 s";
+  EXPECT_NEAR(g.frequency_hz, 0.55, 0.15);
+  EXPECT_EQ(g.wave_direction, sign);
+  EXPECT_GT(g.wavelength_body_lengths, 0.4);
+  EXPECT_LT(g.wavelength_body_lengths, 1.6);
+}
+
+TEST(MotorCircuit, AvbDriveCrawlsForwardHeadFirst) { expect_crawl(crawl(+1), +1.0); }
+TEST(MotorCircuit, AvaDriveCrawlsBackward) { expect_crawl(crawl(-1), -1.0); }
 
 }  // namespace
 }  // namespace lockworm::neural
