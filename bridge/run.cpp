@@ -81,6 +81,7 @@ struct NeuralRig {
   std::unique_ptr<neural::ClosedLoop> loop;
   std::ofstream neurons;
   std::ofstream muscles;
+  std::vector<std::string> ablated;
 };
 
 std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& options, const physics::Model& model,
@@ -96,6 +97,11 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
     rig->circuit = neural::connectome_circuit(tables);
   } else {
     rig->circuit = neural::motor_circuit();
+  }
+  try {
+    rig->ablated = neural::ablate(rig->circuit, nd.ablate);
+  } catch (const neural::NetworkError& e) {
+    throw SceneError(scene.source + ": driver.ablate: " + e.what());
   }
   if (nd.fault_hang_at_step > 0 && backend == "float")
     throw SceneError(scene.source + ": driver.fault_hang_at_step: needs the rtl or hls backend (float has no engine)");
@@ -179,9 +185,29 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
   bool warned_deadline = false;
   double linear_iterations = 0.0;
   const auto start = std::chrono::steady_clock::now();
+  std::ofstream stimuli;
+  if (!scene.touches.empty()) {
+    stimuli.open(staging.path() / "stimuli.csv");
+    stimuli << std::setprecision(9) << "time_s,stimulus,kind,event,position,anterior_uN,posterior_uN\n";
+  }
+  TouchForce touch;
   for (std::int64_t tick = 0; tick < ticks; ++tick) {
     if (rig) {
       const double t = state.time;
+      // What the touch sensors feel at this step's sample; a change is logged.
+      const TouchForce now = touch_at(scene.touches, t);
+      if (now.anterior_uN != touch.anterior_uN || now.posterior_uN != touch.posterior_uN) {
+        for (std::size_t i = 0; i < scene.touches.size(); ++i) {
+          const TouchStimulus& s = scene.touches[i];
+          const bool on = t >= s.time && t < s.time + s.duration;
+          const bool was = tick > 0 && t - nd.neural_dt >= s.time && t - nd.neural_dt < s.time + s.duration;
+          if (on == was) continue;
+          stimuli << t << ',' << i << ",touch," << (on ? "on," : "off,") << s.position << ',' << now.anterior_uN
+                  << ',' << now.posterior_uN << '\n';
+        }
+        touch = now;
+        rig->loop->set_touch(touch.anterior_uN, touch.posterior_uN);
+      }
       if (rig->rtl && !options.trace_fst.empty()) rig->rtl->set_tracing(t >= options.trace_from && t <= options.trace_to);
       if (nd.fault_hang_at_step == tick + 1)
         static_cast<neural::FixedPointBackend&>(*rig->backend).port().arm_hang_fault();
@@ -225,6 +251,10 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
     }
   }
   const auto stop = std::chrono::steady_clock::now();
+  if (stimuli.is_open()) {
+    stimuli.close();
+    if (!stimuli) throw std::runtime_error((staging.path() / "stimuli.csv").string() + ": write failed");
+  }
   trajectory.close();
   if (!trajectory) throw std::runtime_error((staging.path() / "trajectory.csv").string() + ": write failed");
   if (rig) {
@@ -271,10 +301,24 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
     j["fpga_clock_mhz"] = 1e-6 * nd.fpga_clock_hz;
     j["deadline_slack_ns"] = backend == "float" ? nlohmann::json(nullptr) : nlohmann::json(summary.deadline_slack_ns);
     j["saturations"] = summary.saturations;
+    j["neuron_count"] = rig->circuit.network.neurons.size();
+    j["ablated"] = rig->ablated;
     j["neurons"] = {{"file", "neurons.csv"}, {"columns", "time_s (the step's sample time) then V (mV) of every neuron"}};
     j["muscles"] = {{"file", "muscles.csv"},
                     {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "
                                 "muscle_gain x theta one neural step later"}};
+  }
+  if (!scene.touches.empty()) {
+    nlohmann::json responses = nlohmann::json::array();
+    for (const TouchStimulus& s : scene.touches) {
+      const auto latency = reversal_latency(frames, s.time);
+      responses.push_back({{"type", "touch"},
+                           {"time_s", s.time},
+                           {"position", s.position},
+                           {"force_uN", s.force_uN},
+                           {"reversal_latency_s", latency ? nlohmann::json(*latency) : nlohmann::json(nullptr)}});
+    }
+    j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses}};
   }
   std::ofstream(staging.path() / "summary.json") << j.dump(2) << '\n';
   std::ofstream(staging.path() / "scene.resolved.json") << scene.resolved.dump(2) << '\n';
@@ -283,6 +327,7 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
     fs::rename(partial_trace.path, options.trace_fst);
     partial_trace.path.clear();
   }
+  if (options.before_commit) options.before_commit(staging.path());
   staging.commit();
   return summary;
 }

@@ -41,6 +41,10 @@ struct RunOptions {
   double trace_from = 0.0;    // simulated-time window of the waveform (s)
   double trace_to = 1e300;
   std::function<void(const std::string&)> on_warning;
+  // Called with the staging folder once every output file is complete and
+  // before it is renamed to DIR (the browser report is written here), so a
+  // failure in it leaves no DIR behind either.
+  std::function<void(const std::filesystem::path&)> before_commit;
 };
 
 // Runs the scene and writes DIR/summary.json, DIR/trajectory.csv and

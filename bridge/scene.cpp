@@ -104,6 +104,35 @@ class Reader {
     return value;
   }
 
+  // An array of strings; absent means empty.
+  std::vector<std::string> strings(const std::string& key) {
+    std::vector<std::string> out;
+    if (const json* v = find(key)) {
+      if (!v->is_array()) fail(key_path(key), "must be an array of strings");
+      for (std::size_t i = 0; i < v->size(); ++i) {
+        if (!(*v)[i].is_string()) fail(key_path(key) + "[" + std::to_string(i) + "]", "must be a string");
+        out.push_back((*v)[i].get<std::string>());
+      }
+    }
+    resolved_[key] = out;
+    return out;
+  }
+
+  // An array of objects, each read by `read(reader, index)`; absent means empty.
+  template <typename Read>
+  void objects(const std::string& key, Read read) {
+    json& out = resolved_[key] = json::array();
+    const json* v = find(key);
+    if (!v) return;
+    if (!v->is_array()) fail(key_path(key), "must be an array of objects");
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      out.push_back(json::object());
+      Reader element((*v)[i], key_path(key) + "[" + std::to_string(i) + "]", file_, out.back());
+      read(element, i);
+      element.finish();
+    }
+  }
+
   // A nested object; absent means all of its defaults.
   Reader child(const std::string& key) {
     static const json empty = json::object();
@@ -222,6 +251,7 @@ Scene parse_scene(const json& document, const std::string& name) {
       nd.fpga_clock_hz = 1e6 * d.number("fpga_clock_mhz", 1e-6 * nd.fpga_clock_hz, 0.1, 1000.0, "0.1..1000 MHz");
       nd.require_realtime_hardware = d.boolean("require_realtime_hardware", nd.require_realtime_hardware);
       nd.fault_hang_at_step = d.integer("fault_hang_at_step", 0, 0, 1000000000);
+      nd.ablate = d.strings("ablate");
       d.finish();
     } else {
       physics::SineDriverParams& sd = scene.driver;
@@ -237,6 +267,17 @@ Scene parse_scene(const json& document, const std::string& name) {
       d.finish();
     }
   }
+  top.objects("stimuli", [&](Reader& s, std::size_t) {
+    s.choice("type", "touch", {"touch"});
+    TouchStimulus t;
+    t.time = s.number("time_s", t.time, 0.0, 1e5, "0..1e5 s");
+    t.duration = s.number("duration_s", t.duration, 1e-6, 1e5, "1e-6..1e5 s");
+    t.position = s.number("position", t.position, 0.0, 1.0, "0..1 (0 = head, 1 = tail)");
+    t.force_uN = s.number("force_uN", t.force_uN, 0.0, 1e3, "0..1000 uN");
+    scene.touches.push_back(t);
+  });
+  if (!scene.touches.empty() && !scene.neural.enabled)
+    top.fail("stimuli", "touch is sensed by neurons; it needs driver.type \"neural\"");
   {
     Reader r = top.child("run");
     scene.run.duration = r.number("duration_s", scene.run.duration, 1e-6, 1e5, "1e-6..1e5 s");
