@@ -8,6 +8,7 @@
 
 #include "bridge/backends.hpp"
 #include "bridge/closed_loop.hpp"
+#include "bridge/wcon.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
 #include "physics/sine_driver.hpp"
@@ -320,6 +321,8 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
     }
     j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses}};
   }
+  write_wcon(staging.path() / "trajectory.wcon", frames, scene.source);
+  j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
   std::ofstream(staging.path() / "summary.json") << j.dump(2) << '\n';
   std::ofstream(staging.path() / "scene.resolved.json") << scene.resolved.dump(2) << '\n';
   if (!options.trace_fst.empty()) {
