@@ -210,10 +210,24 @@ Scene parse_scene(const json& document, const std::string& name) {
   physics::ModelParams& p = scene.physics;
   {
     Reader m = top.child("medium");
-    p.floor = m.boolean("floor", p.floor);
+    // agar: the plate, Coulomb friction, optional resistive-force drag.
+    // liquid: resistive-force drag from the viscosity (Gray & Hancock 1955),
+    // no plate and no net weight (a worm is nearly neutrally buoyant) unless
+    // the scene asks for them.
+    const bool liquid = m.choice("type", "agar", {"agar", "liquid"}) == "liquid";
+    p.floor = m.boolean("floor", liquid ? false : p.floor);
     p.mu_along = m.number("mu_along", p.mu_along, 0.0, 10.0, "0..10");
     p.mu_across = m.number("mu_across", p.mu_across, 0.0, 10.0, "0..10");
-    if (!m.boolean("gravity", true)) p.gravity = physics::Vec3::Zero();
+    if (!m.boolean("gravity", !liquid)) p.gravity = physics::Vec3::Zero();
+    if (liquid) {
+      const double viscosity = m.number("viscosity_pa_s", 1e-3, 1e-5, 100.0, "1e-5..100 Pa s (water: 1e-3)");
+      const auto drag = physics::slender_body_drag(viscosity, p.body.length, p.body.radius);
+      p.drag_tangential = drag.tangential;
+      p.drag_normal = drag.normal;
+    } else {
+      p.drag_normal = m.number("drag_normal_pa_s", 0.0, 0.0, 1e3, "0..1000 Pa s per unit body length");
+      p.drag_tangential = p.drag_normal / m.number("drag_ratio", 10.0, 1.0, 1e3, "1..1000 (normal over tangential)");
+    }
     m.finish();
   }
   {

@@ -23,6 +23,31 @@ BiphasicLaw muscle_law(const Model& m, const Spring& s, double activation) {
   return active_law(activation, m.params().muscle.k1, m.params().active_rest_fraction * s.rest_length);
 }
 
+// Resistive-force drag, lumped on the nodes: each ring carries the body length
+// halfway to its neighbours, shared by its nodes. The axis t of a ring is taken
+// from its neighbours' centres at the start of the step and held fixed over it,
+// so the drag is linear in v and its Jacobian D is exact for the step.
+void add_drag(const Model& model, const VecX& x, const VecX& v, bool jacobians, ForceAssembly& out) {
+  const ModelParams& p = model.params();
+  const auto& rings = model.geometry().rings;
+  const std::vector<Vec3> centres = ring_centres(model, x);
+  const int last = static_cast<int>(rings.size()) - 1;
+  const double spacing = p.body.length / last;
+  for (int r = 0; r <= last; ++r) {
+    const Vec3 axis = centres[static_cast<std::size_t>(std::max(0, r - 1))] -
+                      centres[static_cast<std::size_t>(std::min(last, r + 1))];
+    const Vec3 t = axis.norm() > 0.0 ? Vec3(axis.normalized()) : Vec3(Vec3::UnitX());
+    const auto& ids = rings[static_cast<std::size_t>(r)];
+    const double share = (r == 0 || r == last ? 0.5 : 1.0) * spacing / static_cast<double>(ids.size());
+    const Mat3 along = t * t.transpose();
+    const Mat3 d = share * (p.drag_tangential * along + p.drag_normal * (Mat3::Identity() - along));
+    for (int id : ids) {
+      out.force.segment<3>(3 * id) -= d * node(v, id);
+      if (jacobians) add_block(out.damping, id, id, d);
+    }
+  }
+}
+
 }  // namespace
 
 double spring_activation(const Model& model, const Spring& s, const VecX& theta) {
@@ -56,6 +81,8 @@ void assemble_forces(const Model& model, const VecX& x, const VecX& v, const Vec
       if (jacobians) spring_add_stiffness(active, x, s.a, s.b, true, out.stiffness);
     }
   }
+
+  if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, jacobians, out);
 
   for (const HexElement& e : model.hexes()) {
     hex_add_force(e, p.fem, model.lame(), x, out.force);

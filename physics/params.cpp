@@ -1,6 +1,7 @@
 #include "physics/params.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -67,6 +68,8 @@ void validate(const ModelParams& p) {
   require(std::isfinite(p.floor_height), "floor_height", p.floor_height, "finite");
   require(std::isfinite(p.mu_along) && p.mu_along >= 0.0, "mu_along", p.mu_along, ">= 0");
   require(std::isfinite(p.mu_across) && p.mu_across >= 0.0, "mu_across", p.mu_across, ">= 0");
+  require(std::isfinite(p.drag_tangential) && p.drag_tangential >= 0.0, "drag_tangential", p.drag_tangential, ">= 0");
+  require(std::isfinite(p.drag_normal) && p.drag_normal >= 0.0, "drag_normal", p.drag_normal, ">= 0");
   require(p.contact_iterations >= 1, "contact_iterations", p.contact_iterations, ">= 1");
   require(p.contact_tolerance > 0.0, "contact_tolerance", p.contact_tolerance, "> 0");
   require(std::isfinite(p.dt) && p.dt > 0.0 && p.dt <= 0.1, "dt", p.dt, "(0, 0.1] s");
@@ -101,6 +104,11 @@ const char* to_string(LyingSide s) {
     case LyingSide::ventral: return "ventral";
   }
   return "?";
+}
+
+DragCoefficients slender_body_drag(double viscosity, double length, double radius) {
+  const double log_term = std::log(2.0 * length / radius);
+  return {2.0 * std::numbers::pi * viscosity / (log_term - 0.5), 4.0 * std::numbers::pi * viscosity / (log_term + 0.5)};
 }
 
 }  // namespace lockworm::physics

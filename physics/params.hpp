@@ -64,6 +64,11 @@ struct ModelParams {
   double floor_height = 0.0;
   double mu_along = 0.7;          // Coulomb friction along the body axis
   double mu_across = 0.7;         // and across it (anisotropic when they differ)
+  // Resistive-force drag of the medium (Gray & Hancock 1955; Lighthill):
+  // per unit body length, f = -(c_t t t^T + c_n (I - t t^T)) v, t the body
+  // axis. Zero when the medium has none (air, dry plate).
+  double drag_tangential = 0.0;  // Pa s (= N s / m^2)
+  double drag_normal = 0.0;      // Pa s
   int contact_iterations = 100;   // projected Gauss-Seidel sweeps at most
   double contact_tolerance = 1e-6;  // relative change of the impulses in one sweep
 
@@ -95,6 +100,17 @@ std::vector<std::string> preset_names();
 // Throws std::invalid_argument("<field>: <value> <why>; allowed: ...") for the
 // first out-of-range field.
 void validate(const ModelParams& p);
+
+// Resistive-force coefficients of a slender body of `length` and `radius`
+// in a fluid of `viscosity` (Gray & Hancock 1955, taking the body length as
+// the wave length): c_t = 2 pi mu / (ln(2L/a) - 1/2), c_n = 4 pi mu /
+// (ln(2L/a) + 1/2); for the worm in water the ratio is about 1.5, as
+// measured (Sznitman et al. 2010: about 1.4).
+struct DragCoefficients {
+  double tangential = 0.0;  // Pa s
+  double normal = 0.0;
+};
+DragCoefficients slender_body_drag(double viscosity, double length, double radius);
 
 const char* to_string(IntegratorKind k);
 const char* to_string(FemMode m);

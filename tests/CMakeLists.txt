@@ -15,6 +15,7 @@ lockworm_test(test_contact   SOURCES physics/test_contact.cpp   LIBS lockworm_ph
 lockworm_test(test_gait      SOURCES physics/test_gait.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_body      SOURCES physics/test_body.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_dynamics  SOURCES physics/test_dynamics.cpp  LIBS lockworm_physics LABELS unit)
+lockworm_test(test_drag      SOURCES physics/test_drag.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_physics LABELS system)
 
 # The command-line program end to end (also under the sanitizers).

@@ -48,5 +48,16 @@ TEST(Experiments, AblatingAvbWeakensForwardCrawling) {
   EXPECT_LT(ablated["frequency_hz"].get<double>(), 0.8 * intact["frequency_hz"].get<double>());
 }
 
+// In water (Gray & Hancock drag, no plate) the model needs no contact solve
+// and the worm swims; its gait does not adapt: the head oscillator sets the
+// frequency and the unit-to-unit delay the wavelength, in water as on agar
+// (measured: 0.54 Hz and about 1.0 body length in both).
+TEST(Experiments, SwimsInWaterWithoutAContactSolve) {
+  const nlohmann::json water = run("swim.json");
+  EXPECT_EQ(water["max_contacts"], 0);
+  EXPECT_GT(water["displacement_mm"].get<double>(), 0.1);
+  EXPECT_EQ(water["wave_direction"], 1.0);
+}
+
 }  // namespace
 }  // namespace lockworm::bridge
