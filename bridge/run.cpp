@@ -8,6 +8,7 @@
 
 #include "bridge/backends.hpp"
 #include "bridge/closed_loop.hpp"
+#include "bridge/scene_model.hpp"
 #include "bridge/wcon.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
@@ -82,7 +83,6 @@ struct NeuralRig {
   std::unique_ptr<neural::ClosedLoop> loop;
   std::ofstream neurons;
   std::ofstream muscles;
-  std::vector<std::string> ablated;
 };
 
 std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& options, const physics::Model& model,
@@ -90,20 +90,8 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
                                     const std::string& backend) {
   const NeuralDriver& nd = scene.neural;
   auto rig = std::make_unique<NeuralRig>();
-  if (nd.circuit == "connectome") {
-    const fs::path tables = LOCKWORM_CONNECTOME_DIR;
-    if (!fs::is_directory(tables))
-      throw SceneError(scene.source + ": driver.circuit: 'connectome' needs the connectome tables, not found in " +
-                       tables.string() + " (CMake cache variable LOCKWORM_CONNECTOME_DIR)");
-    rig->circuit = neural::connectome_circuit(tables);
-  } else {
-    rig->circuit = neural::motor_circuit();
-  }
-  try {
-    rig->ablated = neural::ablate(rig->circuit, nd.ablate);
-  } catch (const neural::NetworkError& e) {
-    throw SceneError(scene.source + ": driver.ablate: " + e.what());
-  }
+  rig->circuit = scene_circuit(scene);
+  if (scene.touches.empty()) rig->circuit.touch.clear();  // no channel without a stimulus that drives it
   if (nd.fault_hang_at_step > 0 && backend == "float")
     throw SceneError(scene.source + ": driver.fault_hang_at_step: needs the rtl or hls backend (float has no engine)");
   if (!options.trace_fst.empty() && backend != "rtl")
@@ -311,7 +299,7 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
     j["deadline_slack_ns"] = backend == "float" ? nlohmann::json(nullptr) : nlohmann::json(summary.deadline_slack_ns);
     j["saturations"] = summary.saturations;
     j["neuron_count"] = rig->circuit.network.neurons.size();
-    j["ablated"] = rig->ablated;
+    j["ablated"] = scene.neural.ablate;
     j["neurons"] = {{"file", "neurons.csv"}, {"columns", "time_s (the step's sample time) then V (mV) of every neuron"}};
     j["muscles"] = {{"file", "muscles.csv"},
                     {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "

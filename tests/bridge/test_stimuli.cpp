@@ -7,6 +7,7 @@
 
 #include "bridge/circuits.hpp"
 #include "bridge/scene.hpp"
+#include "bridge/scene_model.hpp"
 #include "bridge/stimuli.hpp"
 
 namespace lockworm {
@@ -131,6 +132,41 @@ TEST(SceneStimuli, KeysAreCheckedAndResolved) {
             std::string::npos);
   EXPECT_NE(error(R"({"driver": {"type": "sine", "ablate": null}})").find("stimuli: touch is sensed by neurons"),
             std::string::npos);
+}
+
+std::string component(const std::vector<std::string>& lines, const std::string& name) {
+  for (const std::string& l : lines)
+    if (l.rfind(name + ": ", 0) == 0) return l.substr(name.size() + 2);
+  return "(absent)";
+}
+
+// `lockworm check --explain`: the scene's model lists only what it names,
+// and the engine's cycle count falls with the circuit.
+TEST(ExplainScene, ListsOnlyWhatTheSceneNames) {
+  const auto neural = nlohmann::json::parse(R"({"worm": {"preset": "physiological"}, "driver": {"type": "neural"}})");
+  const auto intact = bridge::explain_scene(bridge::parse_scene(neural, "n.json"));
+  EXPECT_NE(component(intact, "floor contact").find("Signorini/Coulomb"), std::string::npos);
+  EXPECT_EQ(component(intact, "drag"), "none");
+  EXPECT_EQ(component(intact, "touch"), "none (no touch stimulus)");
+
+  auto water = neural;
+  water["medium"] = {{"type", "liquid"}};
+  const auto swim = bridge::explain_scene(bridge::parse_scene(water, "w.json"));
+  EXPECT_EQ(component(swim, "floor contact"), "none (no floor)");
+  EXPECT_EQ(component(swim, "gravity"), "none");
+  EXPECT_NE(component(swim, "drag").find("resistive force"), std::string::npos);
+
+  const auto cycles = [](const std::string& engine) {
+    const auto at = engine.find(" engine cycles");
+    return std::stoi(engine.substr(engine.rfind(' ', at - 1) + 1));
+  };
+  auto ablated = neural;
+  ablated["driver"]["ablate"] = {"DB", "VB"};
+  const auto fewer = bridge::explain_scene(bridge::parse_scene(ablated, "a.json"));
+  EXPECT_LT(cycles(component(fewer, "neural engine")), cycles(component(intact, "neural engine")));
+
+  const auto sine = bridge::explain_scene(bridge::parse_scene(nlohmann::json::object(), "s.json"));
+  EXPECT_EQ(component(sine, "neural engine"), "none");
 }
 
 }  // namespace

@@ -1,0 +1,25 @@
+// What a scene compiles into, and nothing more: the circuit it names (minus
+// its ablations), and the list of model components a run of it contains,
+// which `lockworm check --explain` prints. A component the scene does not
+// name is not built: no contact solve without a floor, no drag term without
+// a medium that has drag, no neural engine for the sine driver, no touch
+// channel without a touch stimulus.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bridge/circuits.hpp"
+#include "bridge/scene.hpp"
+
+namespace lockworm::bridge {
+
+// The scene's circuit with its ablations applied. Throws SceneError naming
+// the key (driver.circuit when the connectome tables are missing,
+// driver.ablate for an unknown name).
+neural::Circuit scene_circuit(const Scene& scene);
+
+// One line per component, "name: detail".
+std::vector<std::string> explain_scene(const Scene& scene);
+
+}  // namespace lockworm::bridge
