@@ -79,8 +79,9 @@ std::vector<std::string> explain_scene(const Scene& scene) {
     << " engine cycles per neural step of " << nd.neural_dt << " s";
   line("neural engine", s);
   s.str("");
-  s << (nd.ablate.empty() ? std::string("none") : std::to_string(nd.ablate.size()) + " entries");
-  for (const std::string& a : nd.ablate) s << ' ' << a;
+  if (nd.ablate.empty()) s << "none";
+  for (std::size_t i = 0; i < nd.ablate.size(); ++i) s << (i ? ", " : "") << nd.ablate[i];
+  s << " (" << circuit.network.neurons.size() << " neurons remain)";
   line("ablations", s);
   s.str("");
   s << circuit.proprioceptors.size() << " proprioceptive inputs";
@@ -92,8 +93,8 @@ std::vector<std::string> explain_scene(const Scene& scene) {
   s.str("");
   const auto& command = nd.command > 0 ? circuit.forward_command : nd.command < 0 ? circuit.backward_command
                                                                                    : std::vector<int>{};
-  s << (command.empty() ? std::string("none") : std::to_string(command.size()) + " neurons at " +
-                                                    std::to_string(nd.command_mV) + " mV");
+  if (command.empty()) s << "none";
+  else s << command.size() << (command.size() == 1 ? " neuron" : " neurons") << " driven at " << nd.command_mV << " mV";
   line("command", s);
   return out;
 }

@@ -1,27 +1,37 @@
 // lockworm: the command-line program.
 //   lockworm run SCENE.json --out DIR [--quiet] [--backend rtl|hls|float]
 //                [--trace FILE.fst [--trace-window T0:T1]]
-//   lockworm check SCENE.json
+//   lockworm check SCENE.json [--explain]
+//   lockworm report DIR        (rebuilds DIR/report.html from the run's files)
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <unistd.h>
 
 #include "bridge/run.hpp"
+#include "bridge/scene_model.hpp"
 #include "physics/model.hpp"
+#include "report/report.hpp"
 
 namespace {
 
-// One line, rewritten in place, only on a terminal.
+// One line, rewritten in place, only on a terminal: simulated time, the
+// real-time factor so far and the time left at that rate.
 class Progress {
  public:
-  Progress(double total, bool enabled) : total_(total), enabled_(enabled && isatty(STDERR_FILENO)) {}
+  Progress(double total, bool enabled)
+      : total_(total), enabled_(enabled && isatty(STDERR_FILENO)), start_(std::chrono::steady_clock::now()) {}
   void operator()(double t) {
     if (!enabled_) return;
     const int percent = static_cast<int>(100.0 * t / total_);
     if (percent == last_) return;
     last_ = percent;
-    std::fprintf(stderr, "\r  %5.2f / %.2f s simulated  [%3d%%]", t, total_, percent);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rtf = wall > 0.0 ? t / wall : 0.0;
+    const double eta = rtf > 0.0 ? (total_ - t) / rtf : 0.0;
+    std::fprintf(stderr, "\r  %7.2f / %.2f s simulated  [%3d%%]  real-time factor %.3g  ETA %.0f s   ", t, total_,
+                 percent, rtf, eta);
     std::fflush(stderr);
   }
   ~Progress() {
@@ -31,6 +41,7 @@ class Progress {
  private:
   double total_;
   bool enabled_;
+  std::chrono::steady_clock::time_point start_;
   int last_ = -1;
 };
 
@@ -58,6 +69,12 @@ int main(int argc, char** argv) {
   std::string check_file;
   CLI::App* check = app.add_subcommand("check", "Validate a scene file without running it");
   check->add_option("scene", check_file, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
+  bool explain = false;
+  check->add_flag("--explain", explain, "List the model components the scene compiles into (and those it leaves out)");
+
+  std::string report_dir;
+  CLI::App* report = app.add_subcommand("report", "Rebuild DIR/report.html, the browser report, from a run's files");
+  report->add_option("dir", report_dir, "Output folder of lockworm run")->required()->check(CLI::ExistingDirectory);
 
   CLI11_PARSE(app, argc, argv);
 
@@ -67,6 +84,13 @@ int main(int argc, char** argv) {
       const auto model = lockworm::physics::Model::worm(scene.physics);
       std::cout << check_file << ": ok (" << model.node_count() << " nodes, " << model.geometry().springs.size()
                 << " springs, " << model.hexes().size() << " hexahedra, preset " << scene.physics.preset << ")\n";
+      if (explain)
+        for (const std::string& line : lockworm::bridge::explain_scene(scene)) std::cout << "  " << line << '\n';
+      return 0;
+    }
+    if (*report) {
+      lockworm::report::write_report(report_dir, std::filesystem::path(report_dir) / "report.html");
+      std::cout << "report: " << (std::filesystem::path(report_dir) / "report.html").string() << '\n';
       return 0;
     }
     const auto scene = lockworm::bridge::load_scene(scene_file);
@@ -90,13 +114,18 @@ int main(int argc, char** argv) {
     if (!trace.empty() && !trace.ends_with(".fst"))
       throw lockworm::bridge::SceneError("--trace: '" + trace + "' must name a .fst file");
     options.on_warning = [](const std::string& w) { std::cerr << "lockworm: warning: " << w << '\n'; };
+    // The browser report, written with the other outputs before DIR appears.
+    options.before_commit = [](const std::filesystem::path& staging) {
+      lockworm::report::write_report(staging, staging / "report.html");
+    };
     const auto s = lockworm::bridge::run_scene(scene, out_dir, options);
     if (!quiet)
       std::cout << "simulated " << s.sim_seconds << " s in " << s.wall_seconds << " s (real-time factor "
                 << s.realtime_factor << "): distance " << 1e3 * s.gait.distance_m << " mm, speed "
                 << 1e3 * s.gait.speed_m_per_s << " mm/s, frequency " << s.gait.frequency_hz << " Hz, wavelength "
                 << s.gait.wavelength_body_lengths << " body lengths\n"
-                << "results: " << out_dir << "/summary.json, " << out_dir << "/trajectory.csv\n";
+                << "results: " << out_dir << "/summary.json, " << out_dir << "/trajectory.csv, " << out_dir
+                << "/report.html\n";
     if (!quiet && s.backend == "rtl")  // as ibex's Verilator harness does
       std::cout << "rtl: " << s.engine_cycles << " engine cycles simulated (" << s.cycles_per_step
                 << " per neural step) in " << s.wall_seconds << " s wall time with the physics: "
@@ -104,6 +133,9 @@ int main(int argc, char** argv) {
                 << " cycles/s overall; worst deadline slack " << s.deadline_slack_ns << " ns\n";
     return 0;
   } catch (const lockworm::bridge::SceneError& e) {
+    std::cerr << "lockworm: error: " << e.what() << '\n';
+    return 2;
+  } catch (const lockworm::report::ReportError& e) {
     std::cerr << "lockworm: error: " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {

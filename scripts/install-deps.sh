@@ -9,7 +9,14 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   verilator iverilog yosys nextpnr-ice40 fpga-icestorm python3
+  chromium
 )
+# The browser report's page is bundled with npm packages (web/), so node and
+# npm are needed. A machine that already has npm (nodesource's nodejs bundles
+# it) keeps its own; Debian 12 packages them separately.
+if ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

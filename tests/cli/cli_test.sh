@@ -28,6 +28,8 @@ expect_error bad-syntax.json "not valid JSON"
 check "check rejects a bad scene" "[ $? -ne 0 ]"
 "$bin" check "$data/short-crawl.json" >/dev/null 2>&1
 check "check accepts a good scene" "[ $? -eq 0 ]"
+"$bin" check "$data/../../scenes/swim.json" --explain > "$work/explain" 2>&1
+check "check --explain lists what a liquid scene leaves out" "grep -qF 'floor contact: none (no floor)' '$work/explain'"
 "$bin" run "$data/short-crawl.json" >/dev/null 2>&1
 check "run without --out is an error" "[ $? -ne 0 ]"
 

@@ -1,0 +1,658 @@
+#include "report/report.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "bridge/csv.hpp"
+#include "bridge/scene.hpp"
+#include "physics/body.hpp"
+#include "physics/model.hpp"
+#include "physics/sine_driver.hpp"
+#include "report/bundle.hpp"
+
+namespace lockworm::report {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr std::string_view kRunFolder =
+    "a lockworm run folder holds summary.json, scene.resolved.json and trajectory.csv "
+    "(lockworm run SCENE --out DIR writes them)";
+
+std::string read_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ReportError(file.string() + ": cannot be read (missing?); " + std::string(kRunFolder));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int line_at(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+// "FILE:LINE: " at the first line naming the key (JSON files carry no line
+// numbers once parsed), or "FILE: " when the key is absent altogether.
+std::string key_location(const fs::path& file, std::string_view text, std::string_view key) {
+  const std::string quoted = "\"" + std::string(key) + "\"";
+  const std::size_t at = text.find(quoted);
+  if (at == std::string_view::npos) return file.string() + ": ";
+  return file.string() + ":" + std::to_string(line_at(text, at)) + ": ";
+}
+
+json parse_json_file(const fs::path& file, std::string& text) {
+  text = read_file(file);
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    const std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    std::string what = e.what();
+    if (const std::size_t end = what.find("] "); what.starts_with("[json.exception") && end != std::string::npos)
+      what.erase(0, end + 2);
+    throw ReportError(file.string() + ":" + std::to_string(line_at(text, at)) + ": not valid JSON (" + what +
+                      "); allowed: the JSON file lockworm run writes");
+  }
+}
+
+// What the report needs from summary.json.
+struct SummaryFile {
+  json document;
+  double sim_seconds = 0.0;
+  std::int64_t steps = 0;
+  std::int64_t trajectory_every = 1;
+};
+
+SummaryFile read_summary(const fs::path& file) {
+  std::string text;
+  SummaryFile s;
+  s.document = parse_json_file(file, text);
+  if (!s.document.is_object())
+    throw ReportError(file.string() + ":1: not a JSON object; allowed: the object lockworm run writes");
+  auto number = [&](const json& where, const std::string& key, const std::string& key_path, double lo) {
+    const auto it = where.find(key);
+    if (it == where.end() || !it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < lo)
+      throw ReportError(key_location(file, text, key) + key_path + ": " +
+                        (it == where.end() ? std::string("missing") : "'" + it->dump() + "' is not allowed") +
+                        "; allowed: a number >= " + std::to_string(static_cast<long long>(lo)));
+    return it->get<double>();
+  };
+  auto integer = [&](const json& where, const std::string& key, const std::string& key_path, std::int64_t lo) {
+    const auto it = where.find(key);
+    if (it == where.end() || !it->is_number_integer() || it->get<std::int64_t>() < lo)
+      throw ReportError(key_location(file, text, key) + key_path + ": " +
+                        (it == where.end() ? std::string("missing") : "'" + it->dump() + "' is not allowed") +
+                        "; allowed: an integer >= " + std::to_string(lo));
+    return it->get<std::int64_t>();
+  };
+  s.sim_seconds = number(s.document, "sim_seconds", "sim_seconds", 0);
+  s.steps = integer(s.document, "steps", "steps", 0);
+  const auto trajectory = s.document.find("trajectory");
+  if (trajectory == s.document.end() || !trajectory->is_object())
+    throw ReportError(key_location(file, text, "trajectory") +
+                      "trajectory: missing or not an object; allowed: {\"every_steps\": n, ...}");
+  s.trajectory_every = integer(*trajectory, "every_steps", "trajectory.every_steps", 1);
+  return s;
+}
+
+// A comma-separated table of numbers as lockworm writes them (trajectory,
+// neurons, muscles): a header line of column names, then one record per line,
+// every field a finite decimal number. Read one record at a time: a long
+// run's tables are far larger than what the page keeps of them.
+class NumericCsv {
+ public:
+  explicit NumericCsv(fs::path file) : file_(std::move(file)), in_(file_, std::ios::binary) {
+    if (!in_) throw ReportError(file_.string() + ": cannot be read (missing?); " + std::string(kRunFolder));
+    if (!read_line()) throw ReportError(file_.string() + ":1: empty; allowed: a header line, then one record per line");
+    std::size_t from = 0;
+    while (true) {
+      const std::size_t comma = line_.find(',', from);
+      header_.push_back(line_.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
+  }
+
+  const std::vector<std::string>& header() const { return header_; }
+  const fs::path& file() const { return file_; }
+  // "FILE:LINE: " of the line read last.
+  std::string where() const { return file_.string() + ":" + std::to_string(line_number_) + ": "; }
+  std::string where_header() const { return file_.string() + ":1: "; }
+
+  // The next record, one value per header column; false at the end.
+  bool next(std::vector<double>& values) {
+    if (!read_line()) return false;
+    values.resize(header_.size());
+    const char* p = line_.data();
+    const char* const end = p + line_.size();
+    std::size_t column = 0;
+    while (true) {
+      const char* comma = std::find(p, end, ',');
+      if (column >= header_.size())
+        throw ReportError(where() +
+                          field_count_error(column + 1 + static_cast<std::size_t>(std::count(comma, end, ','))));
+      double v = 0.0;
+      const auto [stop, ec] = std::from_chars(p, comma, v);
+      if (p == comma || ec != std::errc() || stop != comma || !std::isfinite(v))
+        throw ReportError(where() + "field " + std::to_string(column + 1) + " (" + header_[column] + ") '" +
+                          std::string(p, comma) + "' is not allowed; allowed: a finite decimal number");
+      values[column++] = v;
+      if (comma == end) break;
+      p = comma + 1;
+    }
+    if (column != header_.size()) throw ReportError(where() + field_count_error(column));
+    return true;
+  }
+
+ private:
+  bool read_line() {
+    if (!std::getline(in_, line_)) return false;
+    ++line_number_;
+    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+    return true;
+  }
+  std::string field_count_error(std::size_t fields) const {
+    return std::to_string(fields) + " fields; allowed: " + std::to_string(header_.size()) +
+           ", one per column of the header on line 1";
+  }
+
+  fs::path file_;
+  std::ifstream in_;
+  std::string line_;
+  int line_number_ = 0;
+  std::vector<std::string> header_;
+};
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(9) << v;
+  return s.str();
+}
+
+// Checks that times never go back.
+void check_time_order(const NumericCsv& csv, double previous, double time) {
+  if (time < previous)
+    throw ReportError(csv.where() + "time_s " + number_text(time) + " is before the previous record's " +
+                      number_text(previous) + "; allowed: non-decreasing times");
+}
+
+// The frames the page plays: their times and node positions (frame-major:
+// frame, node, x y z).
+struct Frames {
+  std::vector<double> times;
+  std::vector<double> positions;
+  std::size_t recorded_rows = 0;
+  std::size_t stride = 1;
+};
+
+// Rows lockworm run records: the initial state, every trajectory_every-th
+// step, and the last step when it falls between.
+std::size_t expected_trajectory_rows(const SummaryFile& s) {
+  const auto every = s.trajectory_every;
+  return static_cast<std::size_t>(1 + s.steps / every + (s.steps % every != 0 ? 1 : 0));
+}
+
+Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summary) {
+  NumericCsv csv(file);
+  const auto& header = csv.header();
+  const std::size_t columns = 1 + 3 * static_cast<std::size_t>(nodes);
+  const std::string layout = "time_s, then n<i>_x_m, n<i>_y_m, n<i>_z_m of each of the " + std::to_string(nodes) +
+                             " nodes of the worm in scene.resolved.json (" + std::to_string(columns) + " columns)";
+  if (header.size() != columns)
+    throw ReportError(csv.where_header() + std::to_string(header.size()) + " columns; allowed: " + layout);
+  for (std::size_t c = 0; c < columns; ++c) {
+    const std::string want = c == 0 ? std::string("time_s")
+                                    : "n" + std::to_string((c - 1) / 3) + "_" + "xyz"[(c - 1) % 3] + "_m";
+    if (header[c] != want)
+      throw ReportError(csv.where_header() + "column " + std::to_string(c + 1) + " is '" + header[c] +
+                        "'; allowed: '" + want + "' (" + layout + ")");
+  }
+  Frames frames;
+  frames.recorded_rows = expected_trajectory_rows(summary);
+  const std::vector<std::size_t> keep = playback_rows(frames.recorded_rows, summary.sim_seconds);
+  frames.stride = keep.size() > 1 ? keep[1] - keep[0] : 1;
+  frames.times.reserve(keep.size());
+  frames.positions.reserve(keep.size() * 3 * static_cast<std::size_t>(nodes));
+  std::vector<double> row;
+  std::size_t index = 0;
+  std::size_t next_kept = 0;
+  double previous = -std::numeric_limits<double>::infinity();
+  const std::string rows_allowed = "allowed: " + std::to_string(frames.recorded_rows) +
+                                   " records (the initial state, then every trajectory.every_steps of summary.json's "
+                                   "steps, and the last step)";
+  while (csv.next(row)) {
+    if (index >= frames.recorded_rows)
+      throw ReportError(csv.where() + "record " + std::to_string(index + 1) + " is one too many; " + rows_allowed);
+    check_time_order(csv, previous, row[0]);
+    previous = row[0];
+    if (next_kept < keep.size() && keep[next_kept] == index) {
+      frames.times.push_back(row[0]);
+      frames.positions.insert(frames.positions.end(), row.begin() + 1, row.end());
+      ++next_kept;
+    }
+    ++index;
+  }
+  if (index != frames.recorded_rows)
+    throw ReportError(csv.where() + "the file ends after " + std::to_string(index) + " records; " + rows_allowed);
+  return frames;
+}
+
+// A table of time_s then one value per channel (neurons.csv, muscles.csv),
+// sampled at the frame times: each frame takes the record whose time is
+// nearest (the earlier one on a tie), so its columns line up with the 3D
+// view's frames.
+struct Activity {
+  std::vector<std::string> names;  // channel names from the header
+  std::vector<double> values;      // frame-major: frame, channel
+  std::size_t records = 0;
+};
+
+Activity sample_at_frames(NumericCsv& csv, const std::vector<double>& frame_times, std::string_view unit_suffix,
+                          std::string_view what) {
+  const auto& header = csv.header();
+  if (header.empty() || header[0] != "time_s")
+    throw ReportError(csv.where_header() + "column 1 is '" + (header.empty() ? "" : header[0]) +
+                      "'; allowed: time_s, then " + std::string(what));
+  Activity a;
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t c = 1; c < header.size(); ++c) {
+    std::string name = header[c];
+    if (!unit_suffix.empty() && name.ends_with(unit_suffix)) name.resize(name.size() - unit_suffix.size());
+    if (name.empty() || !seen.emplace(name, c).second)
+      throw ReportError(csv.where_header() + "column " + std::to_string(c + 1) + " '" + header[c] +
+                        "' is empty or repeated; allowed: time_s, then " + std::string(what) + ", each once");
+    a.names.push_back(std::move(name));
+  }
+  if (a.names.empty())
+    throw ReportError(csv.where_header() + "no channels; allowed: time_s, then " + std::string(what));
+  const std::size_t channels = a.names.size();
+  a.values.resize(frame_times.size() * channels);
+  auto assign = [&](std::size_t frame, const std::vector<double>& record) {
+    std::copy(record.begin() + 1, record.end(), a.values.begin() + static_cast<std::ptrdiff_t>(frame * channels));
+  };
+  std::vector<double> previous, current;
+  std::size_t frame = 0;
+  while (csv.next(current)) {
+    const double t = current[0];
+    if (a.records > 0) check_time_order(csv, previous[0], t);
+    // Frames up to this record's time lie between the previous record and this one.
+    while (frame < frame_times.size() && frame_times[frame] <= t) {
+      const bool take_current = a.records == 0 || t - frame_times[frame] < frame_times[frame] - previous[0];
+      assign(frame++, take_current ? current : previous);
+    }
+    previous.swap(current);
+    ++a.records;
+  }
+  if (a.records == 0)
+    throw ReportError(csv.file().string() + ":2: no records; allowed: one record per neural step after the header");
+  while (frame < frame_times.size()) assign(frame++, previous);
+  return a;
+}
+
+// Channels of one kind encoded for the page: uint16 between the overall
+// minimum and maximum, frame-major.
+json encode_channels(const std::vector<double>& values) {
+  double lo = 0.0, hi = 0.0;
+  if (!values.empty()) {
+    const auto [mn, mx] = std::minmax_element(values.begin(), values.end());
+    lo = *mn;
+    hi = *mx;
+  }
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(2 * values.size());
+  for (const double v : values) append_quantised(bytes, v, lo, hi);
+  return {{"encoding", "uint16"}, {"min", lo}, {"max", hi}, {"data", base64_encode(bytes)}};
+}
+
+json encode_times(const std::vector<double>& times) {
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(8 * times.size());
+  for (const double t : times) {
+    const auto bits = std::bit_cast<std::uint64_t>(t);
+    for (int b = 0; b < 8; ++b) bytes.push_back(static_cast<std::uint8_t>(bits >> (8 * b)));
+  }
+  return {{"encoding", "float64"}, {"data", base64_encode(bytes)}};
+}
+
+json encode_positions(const Frames& frames) {
+  std::array<double, 3> lo{}, hi{};
+  for (int axis = 0; axis < 3; ++axis) {
+    lo[axis] = std::numeric_limits<double>::infinity();
+    hi[axis] = -std::numeric_limits<double>::infinity();
+  }
+  for (std::size_t i = 0; i < frames.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], frames.positions[i]);
+    hi[i % 3] = std::max(hi[i % 3], frames.positions[i]);
+  }
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(2 * frames.positions.size());
+  for (std::size_t i = 0; i < frames.positions.size(); ++i)
+    append_quantised(bytes, frames.positions[i], lo[i % 3], hi[i % 3]);
+  return {{"encoding", "uint16-box"}, {"unit", "m"}, {"min", lo}, {"max", hi}, {"data", base64_encode(bytes)}};
+}
+
+const char* quadrant_name(physics::Quadrant q) {
+  switch (q) {
+    case physics::Quadrant::dl: return "DL";
+    case physics::Quadrant::dr: return "DR";
+    case physics::Quadrant::vl: return "VL";
+    case physics::Quadrant::vr: return "VR";
+    case physics::Quadrant::none: break;
+  }
+  return "";
+}
+
+// The 95 muscles' theta at the frames: from muscles.csv (a neural run: the
+// engine's theta), else recomputed from the sine driver of the scene (what the
+// body received), else nothing.
+json muscle_data(const fs::path& run_dir, const bridge::Scene& scene, const Frames& frames) {
+  const auto& names = physics::muscle_names();
+  std::vector<double> theta(frames.times.size() * physics::kMuscleCount);
+  json out;
+  const fs::path file = run_dir / "muscles.csv";
+  if (fs::exists(file)) {
+    NumericCsv csv(file);
+    const std::string what = "the 95 body-wall muscles by name (MDL01..24, MDR01..24, MVL01..23, MVR01..24)";
+    // Columns by name, checked before the records are read.
+    const auto& header = csv.header();
+    std::vector<int> column_of(physics::kMuscleCount, -1);
+    for (std::size_t c = 1; c < header.size(); ++c) {
+      const int m = physics::muscle_index(header[c]);
+      if (m < 0)
+        throw ReportError(csv.where_header() + "column " + std::to_string(c + 1) + " '" + header[c] +
+                          "' is not a body-wall muscle; allowed: time_s, then " + what);
+      column_of[static_cast<std::size_t>(m)] = static_cast<int>(c - 1);
+    }
+    for (int m = 0; m < physics::kMuscleCount; ++m)
+      if (column_of[static_cast<std::size_t>(m)] < 0)
+        throw ReportError(csv.where_header() + "no column " + names[static_cast<std::size_t>(m)] +
+                          "; allowed: time_s, then " + what);
+    const Activity a = sample_at_frames(csv, frames.times, "", what);
+    for (std::size_t f = 0; f < frames.times.size(); ++f)
+      for (int m = 0; m < physics::kMuscleCount; ++m)
+        theta[f * physics::kMuscleCount + static_cast<std::size_t>(m)] =
+            a.values[f * a.names.size() + static_cast<std::size_t>(column_of[static_cast<std::size_t>(m)])];
+    out["source"] = "muscles.csv";
+    out["quantity"] = "engine theta (the body receives muscle_gain x theta one neural step later)";
+  } else if (!scene.neural.enabled) {
+    for (std::size_t f = 0; f < frames.times.size(); ++f) {
+      const physics::VecX t = physics::sine_theta(scene.driver, frames.times[f]);
+      for (int m = 0; m < physics::kMuscleCount; ++m)
+        theta[f * physics::kMuscleCount + static_cast<std::size_t>(m)] = t[m];
+    }
+    out["source"] = "sine driver";
+    out["quantity"] = "theta of the sine driver (seed eq. 7), recomputed from scene.resolved.json";
+  } else {
+    return nullptr;
+  }
+  out["names"] = names;
+  json quadrants = json::array(), numbers = json::array();
+  for (int m = 0; m < physics::kMuscleCount; ++m) {
+    quadrants.push_back(quadrant_name(physics::muscle_quadrant(m)));
+    numbers.push_back(physics::muscle_number(m));
+  }
+  out["quadrants"] = quadrants;
+  out["numbers"] = numbers;
+  out["values"] = encode_channels(theta);
+  return out;
+}
+
+json neuron_data(const fs::path& run_dir, const Frames& frames) {
+  const fs::path file = run_dir / "neurons.csv";
+  if (!fs::exists(file)) return nullptr;
+  NumericCsv csv(file);
+  Activity a = sample_at_frames(csv, frames.times, "_mV", "V (mV) of each neuron, as NAME_mV");
+  // Grouped by class, the classes in order of first appearance, each class's
+  // neurons in file order.
+  std::vector<std::string> classes;
+  std::map<std::string, std::vector<std::size_t>> members;
+  for (std::size_t n = 0; n < a.names.size(); ++n) {
+    std::string c = neuron_class(a.names[n]);
+    auto [it, fresh] = members.try_emplace(c);
+    if (fresh) classes.push_back(c);
+    it->second.push_back(n);
+  }
+  std::vector<std::size_t> order;
+  json names = json::array(), class_of = json::array();
+  for (const std::string& c : classes)
+    for (const std::size_t n : members[c]) {
+      order.push_back(n);
+      names.push_back(a.names[n]);
+      class_of.push_back(c);
+    }
+  std::vector<double> values(a.values.size());
+  const std::size_t count = a.names.size();
+  for (std::size_t f = 0; f < frames.times.size(); ++f)
+    for (std::size_t i = 0; i < count; ++i) values[f * count + i] = a.values[f * count + order[i]];
+  return {{"source", "neurons.csv"}, {"unit", "mV"}, {"names", names}, {"classes", class_of},
+          {"records", a.records}, {"values", encode_channels(values)}};
+}
+
+// stimuli.csv (optional; written by scenes with stimuli): time_s and the
+// stimulus's kind (a column `kind`, or `type` as lockworm run names it), then
+// any columns, kept as text. x_mm, y_mm, when present, place the source on the
+// plate.
+json stimulus_data(const fs::path& run_dir, double sim_seconds) {
+  const fs::path file = run_dir / "stimuli.csv";
+  json out = json::array();
+  if (!fs::exists(file)) return out;
+  try {
+    const bridge::CsvTable table = bridge::read_csv(file);
+    const std::size_t time_column = table.columns({"time_s"})[0];
+    const auto named = [&](std::string_view name) { return std::find(table.header.begin(), table.header.end(), name); };
+    const auto kind_it = named("kind") != table.header.end() ? named("kind") : named("type");
+    if (kind_it == table.header.end())
+      throw ReportError(file.string() + ":1: header has no column 'kind' (or 'type'); allowed: a header naming "
+                        "time_s and kind (or type), then any columns");
+    const auto kind_column = static_cast<std::size_t>(kind_it - table.header.begin());
+    for (const bridge::CsvRecord& record : table.records) {
+      const std::string& time_text = record.fields[time_column];
+      double t = 0.0;
+      const auto [stop, ec] = std::from_chars(time_text.data(), time_text.data() + time_text.size(), t);
+      const double limit = sim_seconds * (1.0 + 1e-9) + 1e-12;
+      if (time_text.empty() || ec != std::errc() || stop != time_text.data() + time_text.size() || !std::isfinite(t) ||
+          t < 0.0 || t > limit)
+        throw ReportError(table.where(record) + "time_s '" + time_text + "' is not allowed; allowed: a number 0.." +
+                          number_text(sim_seconds) + " (the run's simulated seconds)");
+      const std::string& kind = record.fields[kind_column];
+      if (kind.empty())
+        throw ReportError(table.where(record) + table.header[kind_column] + " is empty; allowed: a name such as touch");
+      json fields = json::object();
+      for (std::size_t c = 0; c < table.header.size(); ++c)
+        if (c != time_column && c != kind_column) fields[table.header[c]] = record.fields[c];
+      out.push_back({{"time_s", t}, {"kind", kind}, {"fields", fields}});
+    }
+  } catch (const bridge::CsvError& e) {
+    throw ReportError(e.what());
+  }
+  return out;
+}
+
+std::string html_escape(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// JSON inside a <script> element: no "</script>" or "<!--" may appear, and
+// '<' only occurs inside strings, where \u003c means the same.
+std::string script_safe_json(const json& data) {
+  const std::string text = data.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::size_t> playback_rows(std::size_t recorded_rows, double sim_seconds) {
+  std::vector<std::size_t> rows;
+  if (recorded_rows == 0) return rows;
+  const double wanted = std::ceil(std::max(0.0, sim_seconds) * kPlaybackFramesPerSecond - 1e-9);
+  const auto frames =
+      std::clamp(static_cast<std::size_t>(std::min(wanted, 1e9)), kMinPlaybackFrames, kMaxPlaybackFrames);
+  // Intervals between kept rows; frames - 1 of them at most.
+  const std::size_t intervals = recorded_rows - 1;
+  const std::size_t stride = std::max<std::size_t>(1, (intervals + frames - 2) / (frames - 1));
+  for (std::size_t i = 0; i < recorded_rows; i += stride) rows.push_back(i);
+  if (rows.back() != recorded_rows - 1) rows.push_back(recorded_rows - 1);
+  return rows;
+}
+
+std::string base64_encode(std::span<const std::uint8_t> bytes) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 3 <= bytes.size(); i += 3) {
+    const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8) | bytes[i + 2];
+    for (int s = 18; s >= 0; s -= 6) out += kAlphabet[(v >> s) & 63];
+  }
+  const std::size_t rest = bytes.size() - i;
+  if (rest > 0) {
+    std::uint32_t v = std::uint32_t{bytes[i]} << 16;
+    if (rest == 2) v |= std::uint32_t{bytes[i + 1]} << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += rest == 2 ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+void append_quantised(std::vector<std::uint8_t>& out, double value, double lo, double hi) {
+  double q = 0.0;
+  if (hi > lo) q = std::round(std::clamp((value - lo) / (hi - lo), 0.0, 1.0) * 65535.0);
+  const auto bits = static_cast<std::uint16_t>(q);
+  out.push_back(static_cast<std::uint8_t>(bits & 0xff));
+  out.push_back(static_cast<std::uint8_t>(bits >> 8));
+}
+
+std::string neuron_class(std::string_view name) {
+  // The motor circuit's units: DB_u3 and the like.
+  if (const std::size_t underscore = name.find('_'); underscore != std::string_view::npos && underscore > 0)
+    return std::string(name.substr(0, underscore));
+  std::string n(name);
+  // Numbered ventral-cord motor neurons: DA1, DA01, VB11, AS3, VC4.
+  static const char* const kNumbered[] = {"AS", "DA", "DB", "DD", "VA", "VB", "VC", "VD"};
+  for (const char* prefix : kNumbered) {
+    const std::string_view p(prefix);
+    const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+    if (n.size() > p.size() && n.starts_with(p) &&
+        std::all_of(n.begin() + static_cast<std::ptrdiff_t>(p.size()), n.end(), digit))
+      return std::string(p);
+  }
+  // Pharyngeal pairs are short: I1L, M2R, MCL.
+  const bool left_or_right = !n.empty() && (n.back() == 'L' || n.back() == 'R');
+  const bool pharyngeal =
+      n.size() == 3 && (n[0] == 'I' || n[0] == 'M') && ((n[1] >= '0' && n[1] <= '9') || n[1] == 'C');
+  if (left_or_right && pharyngeal) return n.substr(0, 2);
+  // Somatic classes are three characters (AVA, RMD, IL1); the suffixes are
+  // L/R (bilateral) and D/V (radial): AVAL, RMDDL, RMED, IL1VR, SABD.
+  if (n.size() > 3 && (n.back() == 'L' || n.back() == 'R')) n.pop_back();
+  if (n.size() > 3 && (n.back() == 'D' || n.back() == 'V')) n.pop_back();
+  return n;
+}
+
+std::string render_report(const fs::path& run_dir) {
+  const SummaryFile summary = read_summary(run_dir / "summary.json");
+  bridge::Scene scene;
+  try {
+    scene = bridge::load_scene(run_dir / "scene.resolved.json");
+  } catch (const bridge::SceneError& e) {
+    throw ReportError(e.what());
+  }
+  const physics::Model model = physics::Model::worm(scene.physics);
+  const physics::Geometry& geometry = model.geometry();
+  const Frames frames = read_trajectory(run_dir / "trajectory.csv", model.node_count(), summary);
+
+  json data;
+  data["format"] = 1;
+  std::string title = run_dir.filename().string();
+  if (const auto it = summary.document.find("scene"); it != summary.document.end() && it->is_string())
+    title = fs::path(it->get<std::string>()).filename().string();
+  data["title"] = title;
+  data["summary"] = summary.document;
+  data["scene"] = scene.resolved;
+  data["body"] = {{"nodes", model.node_count()},
+                  {"rings", geometry.rings},
+                  {"surface_nodes_per_ring", geometry.surface_nodes_per_ring},
+                  {"length_m", scene.physics.body.length},
+                  {"radius_m", scene.physics.body.radius},
+                  {"lying_on", physics::to_string(scene.pose.side)},
+                  {"heading_rad", scene.pose.heading}};
+  data["frames"] = {{"count", frames.times.size()},
+                    {"recorded", frames.recorded_rows},
+                    {"stride", frames.stride},
+                    {"time_s", encode_times(frames.times)},
+                    {"positions", encode_positions(frames)}};
+  data["muscles"] = muscle_data(run_dir, scene, frames);
+  data["neurons"] = neuron_data(run_dir, frames);
+  data["stimuli"] = stimulus_data(run_dir, summary.sim_seconds);
+  data["driver"] = scene.neural.enabled ? "neural" : "sine";
+
+  std::string html;
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  // The page reaches nothing outside itself.
+  html += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
+          "style-src 'unsafe-inline'; img-src data: blob:\">\n";
+  html += "<title>lockworm report: " + html_escape(title) + "</title>\n</head>\n<body>\n";
+  html += "<noscript>This report needs JavaScript (it runs from this file alone, with no network).</noscript>\n";
+  html += "<script id=\"lockworm-data\" type=\"application/json\">" + script_safe_json(data) + "</script>\n";
+  html += "<script>" + detail::page_script() + "</script>\n</body>\n</html>\n";
+  return html;
+}
+
+void write_report(const fs::path& run_dir, const fs::path& html_path) {
+  const std::string html = render_report(run_dir);
+  fs::path partial = html_path;
+  partial += ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out.write(html.data(), static_cast<std::streamsize>(html.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(partial, ignored);
+      throw ReportError(partial.string() + ": write failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(partial, html_path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    throw ReportError(html_path.string() + ": cannot be written (" + ec.message() + ")");
+  }
+}
+
+}  // namespace lockworm::report
