@@ -415,6 +415,8 @@ json neuron_data(const fs::path& run_dir, const Frames& frames) {
   const fs::path file = run_dir / "neurons.csv";
   if (!fs::exists(file)) return nullptr;
   NumericCsv csv(file);
+  // A circuit with every neuron ablated still runs; its page has no neuron panel.
+  if (csv.header().size() == 1 && csv.header()[0] == "time_s") return nullptr;
   Activity a = sample_at_frames(csv, frames.times, "_mV", "V (mV) of each neuron, as NAME_mV");
   // Grouped by class, the classes in order of first appearance, each class's
   // neurons in file order.

@@ -60,6 +60,11 @@ done
 for f in trajectory.csv neurons.csv muscles.csv; do
   check "rtl and hls give identical $f" "cmp -s '$work/n-rtl/$f' '$work/n-hls/$f'"
 done
+# Every neuron ablated: the engine runs an empty network, the body lies still.
+for b in rtl hls float; do
+  "$bin" run "$data/neural-empty.json" --out "$work/e-$b" --backend $b -q
+  check "an empty circuit runs on $b" "[ $? -eq 0 ] && grep -q '\"neuron_count\": 0' '$work/e-$b/summary.json'"
+done
 check "float differs from the fixed-point engines" "! cmp -s '$work/n-float/neurons.csv' '$work/n-hls/neurons.csv'"
 for key in backend circuit neural_steps rtl_cycles_per_step deadline_slack_ns saturations; do
   check "neural summary has $key" "grep -q '\"$key\"' '$work/n-rtl/summary.json'"
