@@ -106,6 +106,7 @@ void time_steps(benchmark::State& bs, IntegratorKind integrator, int rings, doub
   Stepper stepper(model);
   double linear_iterations = 0.0;
   double contacts = 0.0;
+  double sweeps = 0.0;
   try {
     // Untimed first step of the fresh Stepper: one-off set-up such as
     // CHOLMOD's symbolic analysis of the sparsity pattern.
@@ -116,6 +117,7 @@ void time_steps(benchmark::State& bs, IntegratorKind integrator, int rings, doub
       benchmark::ClobberMemory();
       linear_iterations += state.linear_iterations;
       contacts += static_cast<double>(state.contact_nodes.size());
+      sweeps += state.contact_sweeps;
     }
   } catch (const DivergenceError& e) {
     const std::string error = std::string("diverged: ") + e.what();
@@ -128,7 +130,12 @@ void time_steps(benchmark::State& bs, IntegratorKind integrator, int rings, doub
   bs.counters["steps_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
   bs.counters["nodes"] = model.node_count();
   bs.counters["contacts"] = contacts / n;  // mean floor contacts per step
-  if (integrator == IntegratorKind::implicit_euler_cg) bs.counters["cg_iters"] = linear_iterations / n;  // per step
+  // Mean projected Gauss-Seidel sweeps per step (capped by the preset's
+  // contact_iterations): with the contact operator cheap, the sweeps are a
+  // large share of the step.
+  bs.counters["sweeps"] = sweeps / n;
+  // Free-motion CG iterations per step (the contact stage uses CHOLMOD).
+  if (integrator == IntegratorKind::implicit_euler_cg) bs.counters["cg_iters"] = linear_iterations / n;
 }
 
 void BM_PhysicsStep(benchmark::State& bs, IntegratorKind integrator) {

@@ -6,6 +6,8 @@ add_library(lockworm_physics STATIC
   springs.cpp
   fem.cpp
   contact.cpp
+  contact_operator.cpp
+  sparse_ldlt.cpp
   forces.cpp
   model.cpp
   integrator.cpp

@@ -182,15 +182,19 @@ double energy_density(FemMode mode, const Lame& lame, const Mat3& F) {
   return lame.mu * (F - R).squaredNorm() + 0.5 * lame.lambda * tr * tr;
 }
 
+// The corotational stress for F = R S. No dR terms: (F - R) : dR =
+// (S - I) : [w]x = 0 as S - I is symmetric, and d tr(S) = tr(R^T dF) for the
+// same reason.
+Mat3 corotated_piola(const Lame& lame, const Mat3& F, const Mat3& R) {
+  return 2.0 * lame.mu * (F - R) + lame.lambda * ((R.transpose() * F).trace() - 3.0) * R;
+}
+
 Mat3 first_piola(FemMode mode, const Lame& lame, const Mat3& F) {
   if (mode == FemMode::linear) {
     const Mat3 eps = 0.5 * (F + F.transpose()) - Mat3::Identity();
     return 2.0 * lame.mu * eps + lame.lambda * eps.trace() * Mat3::Identity();
   }
-  // No dR terms: (F - R) : dR = (S - I) : [w]x = 0 as S - I is symmetric, and
-  // d tr(S) = tr(R^T dF) for the same reason.
-  const Mat3 R = corotate(F, false).R;
-  return 2.0 * lame.mu * (F - R) + lame.lambda * ((R.transpose() * F).trace() - 3.0) * R;
+  return corotated_piola(lame, F, corotate(F, false).R);
 }
 
 // Fills grad_n/weight from rest positions; returns the Jacobian determinants.
@@ -305,12 +309,14 @@ void hex_add_force(const HexElement& e, FemMode mode, const Lame& lame, const Ve
 // sum w h_a h_b^T, its trace sum w g_a.g_b), and with M = B diag(m) B^T,
 // -[h_a]x M [h_b]x = sum_j m_j (h_a x b_j)(h_b x b_j)^T is another Gram
 // matrix. Two small fixed-size products replace 512 block updates.
-void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                       Triplets& stiffness) {
-  if (mode == FemMode::off) return;
+namespace {
+
+// The stiffness of the element at nodal positions X. rotations, when given,
+// are the corotations of X's Gauss points already computed for the force
+// (corotate(F, full), as below).
+void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Mat38& X, bool full,
+                   const std::array<Corotation, 8>* rotations, Triplets& stiffness) {
   const double mu = lame.mu, lambda = lame.lambda;
-  const bool full = exact && mode == FemMode::corotational;
-  const Mat38 X = gather(e.nodes, x);
 
   Eigen::Matrix<double, 24, 8> Z;
   Eigen::Matrix<double, 24, 8> Zw;
@@ -321,7 +327,7 @@ void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, cons
     Mat38 Ht = G.transpose();  // columns h_a
     if (mode == FemMode::corotational) {
       const Mat3 F = X * G;
-      const Corotation c = corotate(F, full);
+      const Corotation c = rotations ? (*rotations)[static_cast<std::size_t>(g)] : corotate(F, full);
       Ht = c.R * Ht;
       if (full) {
         const double coef = lambda * ((c.R.transpose() * F).trace() - 3.0) - 2.0 * mu;
@@ -352,6 +358,38 @@ void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, cons
       }
       add_block(stiffness, e.nodes[a], e.nodes[b], blk);
     }
+}
+
+}  // namespace
+
+void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
+                       Triplets& stiffness) {
+  if (mode == FemMode::off) return;
+  add_stiffness(e, mode, lame, gather(e.nodes, x), exact && mode == FemMode::corotational, nullptr, stiffness);
+}
+
+void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
+                                 VecX& f, Triplets& stiffness) {
+  if (mode == FemMode::off) return;
+  if (mode != FemMode::corotational) {
+    hex_add_force(e, mode, lame, x, f);
+    hex_add_stiffness(e, mode, lame, x, exact, stiffness);
+    return;
+  }
+  // hex_add_force and hex_add_stiffness, with one polar decomposition per
+  // Gauss point instead of two (the same R, so the same numbers).
+  const bool full = exact;
+  const Mat38 X = gather(e.nodes, x);
+  std::array<Corotation, 8> rotations;
+  Mat38 fe = Mat38::Zero();
+  for (int g = 0; g < 8; ++g) {
+    const Mat3 F = X * e.grad_n[g];
+    rotations[static_cast<std::size_t>(g)] = corotate(F, full);
+    const Mat3 P = corotated_piola(lame, F, rotations[static_cast<std::size_t>(g)].R);
+    fe.noalias() -= (e.weight[g] * P) * e.grad_n[g].transpose();
+  }
+  for (int a = 0; a < 8; ++a) f.segment<3>(3 * e.nodes[a]) += fe.col(a);
+  add_stiffness(e, mode, lame, X, full, &rotations, stiffness);
 }
 
 }  // namespace lockworm::physics

@@ -59,4 +59,9 @@ void hex_add_force(const HexElement& e, FemMode mode, const Lame& lame, const Ve
 void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
                        Triplets& stiffness);
 
+// hex_add_force then hex_add_stiffness, the same results for less work (the
+// corotational law's polar decompositions are shared).
+void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
+                                 VecX& f, Triplets& stiffness);
+
 }  // namespace lockworm::physics

@@ -85,8 +85,10 @@ void assemble_forces(const Model& model, const VecX& x, const VecX& v, const Vec
   if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, jacobians, out);
 
   for (const HexElement& e : model.hexes()) {
-    hex_add_force(e, p.fem, model.lame(), x, out.force);
-    if (jacobians) hex_add_stiffness(e, p.fem, model.lame(), x, false, out.stiffness);
+    if (jacobians)
+      hex_add_force_and_stiffness(e, p.fem, model.lame(), x, false, out.force, out.stiffness);
+    else
+      hex_add_force(e, p.fem, model.lame(), x, out.force);
   }
 }
 

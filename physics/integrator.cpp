@@ -1,21 +1,109 @@
 #include "physics/integrator.hpp"
 
-#include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
+#include <algorithm>
 #include <cmath>
-#include <map>
-#include <optional>
 
 #include "physics/contact.hpp"
+#include "physics/contact_operator.hpp"
 #include "physics/forces.hpp"
+#include "physics/sparse_ldlt.hpp"
 
 namespace lockworm::physics {
 
+namespace {
+
+// The system matrix A = M + dt D + dt^2 K has the same pattern every step
+// (the force assembly keeps zeros and inactive muscles), and its triplets
+// come in the same order. So setFromTriplets runs once; afterwards each
+// triplet's value is added into its slot of A's value array, in triplet order
+// exactly as setFromTriplets sums duplicates, so A is the same to the bit.
+class SystemPattern {
+ public:
+  // Builds A from the triplets; returns true when the pattern was new.
+  bool assemble(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt,
+                SparseMatrix& a) {
+    if (matches(mass, damping, stiffness)) {
+      double* value = a.valuePtr();
+      std::size_t k = 0;
+      add(mass, 1.0, value, k);
+      add(damping, dt, value, k);
+      add(stiffness, dt * dt, value, k);
+      return false;
+    }
+    rebuild(mass, damping, stiffness, dt, a);
+    return true;
+  }
+
+ private:
+  bool matches(const Triplets& mass, const Triplets& damping, const Triplets& stiffness) const {
+    if (mass.size() + damping.size() + stiffness.size() != rows_.size()) return false;
+    std::size_t k = 0;
+    for (const Triplets* list : {&mass, &damping, &stiffness})
+      for (const Triplet& t : *list) {
+        if (t.row() != rows_[k] || t.col() != cols_[k]) return false;
+        ++k;
+      }
+    return true;
+  }
+
+  // slot_ >= 0: add to that entry; slot_ < 0: first contribution to entry
+  // ~slot_, assigned (not added to a zero, so that even the sign of a zero
+  // matches setFromTriplets).
+  void add(const Triplets& list, double scale, double* value, std::size_t& k) const {
+    for (const Triplet& t : list) {
+      const int s = slot_[k++];
+      const double v = scale * t.value();  // exact for scale 1 (the masses)
+      if (s >= 0)
+        value[s] += v;
+      else
+        value[~s] = v;
+    }
+  }
+
+  void rebuild(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt,
+               SparseMatrix& a) {
+    const Eigen::Index n = a.rows();
+    Triplets all;
+    all.reserve(mass.size() + damping.size() + stiffness.size());
+    rows_.clear();
+    cols_.clear();
+    for (const Triplet& t : mass) all.emplace_back(t.row(), t.col(), t.value());
+    for (const Triplet& t : damping) all.emplace_back(t.row(), t.col(), dt * t.value());
+    for (const Triplet& t : stiffness) all.emplace_back(t.row(), t.col(), dt * dt * t.value());
+    for (const Triplet& t : all) {
+      rows_.push_back(t.row());
+      cols_.push_back(t.col());
+    }
+    a.resize(n, n);
+    a.setFromTriplets(all.begin(), all.end());
+    a.makeCompressed();
+    slot_.resize(all.size());
+    std::vector<bool> seen(static_cast<std::size_t>(a.nonZeros()), false);
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const int* begin = inner + outer[cols_[k]];
+      const int* end = inner + outer[cols_[k] + 1];
+      const int s = static_cast<int>(std::lower_bound(begin, end, rows_[k]) - inner);
+      slot_[k] = seen[static_cast<std::size_t>(s)] ? s : ~s;
+      seen[static_cast<std::size_t>(s)] = true;
+    }
+  }
+
+  std::vector<int> rows_, cols_, slot_;
+};
+
+}  // namespace
+
 struct Stepper::Workspace {
   ForceAssembly forces;
-  Triplets system;
+  Triplets mass;  // M as triplets, the first part of A's pattern
+  SystemPattern pattern;
   SparseMatrix matrix;
-  Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> cholmod;
+  // Free motion (implicit-euler-cholmod), and the contact operator of both
+  // implicit integrators.
+  SparseLdlt ldlt;
   bool analysed = false;
   // Jacobi-preconditioned CG needs thousands of iterations here: the rigid
   // modes of a micrograms-light worm sit at M, five to six orders below the
@@ -23,32 +111,16 @@ struct Stepper::Workspace {
   // that to tens.
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
   VecX dv_guess;
+  VecX kv, rhs, dv;
+  ContactProblem contact;
+  ContactOperatorWork contact_work;
+  std::vector<int> warm_slot;  // per node: its index in last step's contact list, or -1
 };
 
 Stepper::Stepper(const Model& model) : model_(model), work_(std::make_unique<Workspace>()) {}
 Stepper::~Stepper() = default;
 
 namespace {
-
-// Contact frame of a node on the floor: normal +z, t1 along the body axis at
-// the node's ring (projected onto the floor), t2 across it.
-Mat3 floor_frame(const Model& model, const std::vector<Vec3>& centres, int node_id) {
-  const Vec3 n = Vec3::UnitZ();
-  Vec3 t1 = Vec3::UnitX();
-  const int r = model.ring_of(node_id);
-  if (r >= 0 && centres.size() >= 2) {
-    const int last = static_cast<int>(centres.size()) - 1;
-    const Vec3 axis = centres[static_cast<std::size_t>(std::max(0, r - 1))] -
-                      centres[static_cast<std::size_t>(std::min(last, r + 1))];
-    const Vec3 flat = axis - axis.dot(n) * n;
-    if (flat.norm() > 0.0) t1 = flat.normalized();
-  }
-  Mat3 f;
-  f.row(0) = n;
-  f.row(1) = t1;
-  f.row(2) = n.cross(t1);
-  return f;
-}
 
 void check_state(const Model& model, const State& s) {
   const ModelParams& p = model.params();
@@ -79,46 +151,52 @@ void Stepper::step(State& s) {
   assemble_forces(m, s.x, s.v, s.theta, implicit, w.forces);
 
   // Free motion: A dv = rhs.
-  VecX dv(dofs);
+  VecX& dv = w.dv;
+  // The sparse factor of A, once it is needed this step (CHOLMOD always;
+  // CG only when there are contacts).
+  bool factored = false;
+  auto factor = [&] {
+    if (factored) return;
+    if (!w.analysed) {
+      w.ldlt.analyse(w.matrix);
+      w.analysed = true;
+    }
+    if (!w.ldlt.factorize(w.matrix))
+      throw DivergenceError(s.step, s.time, -1, "system matrix is not positive definite (CHOLMOD)");
+    factored = true;
+  };
   if (!implicit) {
     dv = dt * w.forces.force.cwiseQuotient(m.mass());
     s.linear_iterations = 0;
   } else {
-    w.system.clear();
-    w.system.reserve(w.forces.stiffness.size() + w.forces.damping.size() + dofs);
-    for (int i = 0; i < dofs; ++i) w.system.emplace_back(i, i, m.mass()[i]);
-    for (const Triplet& t : w.forces.damping) w.system.emplace_back(t.row(), t.col(), dt * t.value());
-    for (const Triplet& t : w.forces.stiffness) w.system.emplace_back(t.row(), t.col(), dt * dt * t.value());
-    w.matrix.resize(dofs, dofs);
-    w.matrix.setFromTriplets(w.system.begin(), w.system.end());
+    if (w.mass.empty())
+      for (int i = 0; i < dofs; ++i) w.mass.emplace_back(i, i, m.mass()[i]);
+    if (w.matrix.rows() != dofs) w.matrix.resize(dofs, dofs);
+    // A new pattern (only ever the first step) needs a new analysis.
+    if (w.pattern.assemble(w.mass, w.forces.damping, w.forces.stiffness, dt, w.matrix)) w.analysed = false;
     // K v straight from the triplets: building K as a matrix costs more.
-    VecX kv = VecX::Zero(dofs);
-    for (const Triplet& t : w.forces.stiffness) kv[t.row()] += t.value() * s.v[t.col()];
-    const VecX rhs = dt * (w.forces.force - dt * kv);
+    w.kv.setZero(dofs);
+    for (const Triplet& t : w.forces.stiffness) w.kv[t.row()] += t.value() * s.v[t.col()];
+    w.rhs = dt * (w.forces.force - dt * w.kv);
     if (direct) {
-      if (!w.analysed) {
-        w.cholmod.analyzePattern(w.matrix);
-        w.analysed = true;
-      }
-      w.cholmod.factorize(w.matrix);
-      if (w.cholmod.info() != Eigen::Success)
-        throw DivergenceError(s.step, s.time, -1, "system matrix is not positive definite (CHOLMOD)");
-      dv = w.cholmod.solve(rhs);
+      factor();
+      w.ldlt.solve(w.rhs, dv);
       s.linear_iterations = 0;
     } else {
       w.cg.setTolerance(p.cg_tolerance);
       w.cg.setMaxIterations(p.cg_max_iterations);
       w.cg.compute(w.matrix);
       if (w.dv_guess.size() != dofs) w.dv_guess = VecX::Zero(dofs);
-      dv = w.cg.solveWithGuess(rhs, w.dv_guess);
+      dv = w.cg.solveWithGuess(w.rhs, w.dv_guess);
       w.dv_guess = dv;
       s.linear_iterations = static_cast<int>(w.cg.iterations());
     }
   }
 
   // Contact with the floor for the nodes whose free motion ends below it.
-  ContactProblem contact;
+  ContactProblem& contact = w.contact;
   contact.dt = dt;
+  contact.points.clear();
   if (p.floor) {
     const std::vector<Vec3> centres = m.is_worm() ? ring_centres(m, s.x) : std::vector<Vec3>{};
     for (int i = 0; i < m.node_count(); ++i) {
@@ -131,41 +209,27 @@ void Stepper::step(State& s) {
   std::vector<int> nodes;
   VecX impulse;
   if (mc > 0) {
-    // Response of every dof to a unit impulse on each contact node's x, y, z.
-    Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(dofs, 3 * mc);
-    for (int c = 0; c < mc; ++c)
-      for (int d = 0; d < 3; ++d) unit(3 * contact.points[static_cast<std::size_t>(c)].node + d, 3 * c + d) = 1.0;
-    Eigen::MatrixXd response(dofs, 3 * mc);
-    if (!implicit) {
-      response = m.mass().cwiseInverse().asDiagonal() * unit;
-    } else if (direct) {
-      response = w.cholmod.solve(unit);
+    // The conjugate-gradient integrator uses the same exact factor for the
+    // contact operator: W from 3m CG solves (one per contact dof) cost more
+    // than a factorisation and were exact only to the CG tolerance.
+    if (implicit) {
+      factor();
+      delassus_operator(w.ldlt, contact.points, w.contact_work, contact.delassus);
     } else {
-      for (int c = 0; c < 3 * mc; ++c) {
-        response.col(c) = w.cg.solve(unit.col(c));
-        s.linear_iterations += static_cast<int>(w.cg.iterations());
-      }
+      delassus_operator(m.mass(), contact.points, contact.delassus);
     }
-    // W = F_i A^-1_(i,j) F_j^T in the contact frames.
-    contact.delassus.resize(3 * mc, 3 * mc);
     contact.free_velocity.resize(3 * mc);
     for (int i = 0; i < mc; ++i) {
       const ContactPoint& ci = contact.points[static_cast<std::size_t>(i)];
       contact.free_velocity.segment<3>(3 * i) = ci.frame * (node(s.v, ci.node) + node(dv, ci.node));
-      for (int j = 0; j < mc; ++j) {
-        const ContactPoint& cj = contact.points[static_cast<std::size_t>(j)];
-        contact.delassus.block<3, 3>(3 * i, 3 * j) =
-            ci.frame * response.block<3, 3>(3 * ci.node, 3 * j) * cj.frame.transpose();
-      }
     }
     // Warm start from last step's impulses on the same nodes.
-    std::map<int, Vec3> previous;
-    for (std::size_t k = 0; k < s.contact_nodes.size(); ++k)
-      previous[s.contact_nodes[k]] = s.contact_impulse.segment<3>(3 * static_cast<Eigen::Index>(k));
+    w.warm_slot.assign(static_cast<std::size_t>(m.node_count()), -1);
+    for (std::size_t k = 0; k < s.contact_nodes.size(); ++k) w.warm_slot[static_cast<std::size_t>(s.contact_nodes[k])] = static_cast<int>(k);
     VecX warm = VecX::Zero(3 * mc);
     for (int i = 0; i < mc; ++i) {
-      const auto it = previous.find(contact.points[static_cast<std::size_t>(i)].node);
-      if (it != previous.end()) warm.segment<3>(3 * i) = it->second;
+      const int k = w.warm_slot[static_cast<std::size_t>(contact.points[static_cast<std::size_t>(i)].node)];
+      if (k >= 0) warm.segment<3>(3 * i) = s.contact_impulse.segment<3>(3 * k);
     }
     NcpSettings settings;
     settings.max_iterations = p.contact_iterations;
@@ -174,12 +238,12 @@ void Stepper::step(State& s) {
     impulse = result.impulse;
     s.contact_sweeps = result.iterations;
     s.contact_converged = result.converged;
-    VecX world(3 * mc);
-    for (int i = 0; i < mc; ++i) {
-      world.segment<3>(3 * i) = contact.points[static_cast<std::size_t>(i)].frame.transpose() * impulse.segment<3>(3 * i);
-      nodes.push_back(contact.points[static_cast<std::size_t>(i)].node);
-    }
-    dv += response * world;
+    nodes.reserve(static_cast<std::size_t>(mc));
+    for (const ContactPoint& c : contact.points) nodes.push_back(c.node);
+    if (implicit)
+      add_contact_response(w.ldlt, contact.points, impulse, w.contact_work, dv);
+    else
+      add_contact_response(m.mass(), contact.points, impulse, dv);
   } else {
     s.contact_sweeps = 0;
     s.contact_converged = true;

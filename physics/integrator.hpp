@@ -7,7 +7,8 @@
 //  - semi-implicit (symplectic) Euler: M dv = dt f(x, v), then x += dt v.
 // Then contact: the Delassus operator W = J A^-1 J^T of the step's matrix A
 // for the nodes about to touch the floor, the NCP for the impulses p, and
-// v += A^-1 J^T p, x += dt v.
+// v += A^-1 J^T p, x += dt v (contact_operator.hpp; both implicit
+// integrators take A^-1 from one CHOLMOD factorisation there).
 #pragma once
 
 #include <memory>

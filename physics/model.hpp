@@ -28,7 +28,7 @@ struct State {
   VecX contact_impulse;
 
   // Diagnostics of the last step.
-  int linear_iterations = 0;  // CG iterations (0 for direct solves)
+  int linear_iterations = 0;  // CG iterations of the free motion (0 for direct solves)
   int contact_sweeps = 0;
   bool contact_converged = true;
 };

@@ -2,15 +2,24 @@
 // forms for a single particle on a floor, a scalar root for anisotropic slip,
 // active-set enumeration for coupled frictionless contacts, and a direct check
 // of every Signorini/Coulomb condition for coupled frictional contacts.
+// The contact operator (W = J A^-1 J^T and A^-1 J^T p from the sparse factor)
+// against the same quantities from a dense LDL^T of the same matrix.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <utility>
 
 #include "physics/contact.hpp"
+#include "physics/contact_operator.hpp"
+#include "physics/forces.hpp"
+#include "physics/integrator.hpp"
+#include "physics/sine_driver.hpp"
+#include "physics/sparse_ldlt.hpp"
 
 namespace lockworm::physics {
 namespace {
@@ -459,6 +468,163 @@ TEST(ContactNcp, RejectsBadInput) {
   ContactProblem empty;
   empty.dt = 0.0;
   EXPECT_THROW(solve_contact_ncp(empty, st, none), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- contact operator
+
+// A small worm (13 rings, the fewest allowed) after 0.1 s of crawling on the floor with the seed
+// driver, with its system matrix A = M + dt D + dt^2 K at that state (built
+// here with setFromTriplets, independently of the integrator) and the contact
+// points of its last step (nodes and floor frames).
+struct ContactScene {
+  std::unique_ptr<Model> model;
+  State state;
+  SparseMatrix a;
+  std::vector<ContactPoint> points;
+};
+
+ContactScene crawling_worm() {
+  ModelParams p;
+  p.body.rings = 13;
+  ContactScene cs;
+  cs.model = std::make_unique<Model>(Model::worm(p));
+  const Model& m = *cs.model;
+  cs.state = m.initial_state({});
+  Stepper stepper(m);
+  const SineDriverParams drive;
+  for (int k = 0; k < 100; ++k) {
+    cs.state.theta = sine_theta(drive, cs.state.time);
+    stepper.step(cs.state);
+  }
+  ForceAssembly f;
+  assemble_forces(m, cs.state.x, cs.state.v, cs.state.theta, true, f);
+  const int dofs = 3 * m.node_count();
+  Triplets t;
+  for (int i = 0; i < dofs; ++i) t.emplace_back(i, i, m.mass()[i]);
+  for (const Triplet& d : f.damping) t.emplace_back(d.row(), d.col(), p.dt * d.value());
+  for (const Triplet& k : f.stiffness) t.emplace_back(k.row(), k.col(), p.dt * p.dt * k.value());
+  cs.a.resize(dofs, dofs);
+  cs.a.setFromTriplets(t.begin(), t.end());
+  const std::vector<Vec3> centres = ring_centres(m, cs.state.x);
+  for (int n : cs.state.contact_nodes) cs.points.push_back({n, floor_frame(m, centres, n), 0.0, p.mu_along, p.mu_across});
+  return cs;
+}
+
+// Reference A^-1 from a dense LDL^T (with pivoting) of the same matrix, in
+// extended precision: the worm's A has a condition number near 1e7 (the
+// nodes' tiny masses against the stiffness), so any double-precision inverse,
+// this one or the sparse one under test, is only good to a few 1e-11
+// (measured: 2.5e-11 dense, 2.7e-11 sparse) and a double reference would
+// count its own error too.
+Eigen::MatrixXd dense_inverse(const SparseMatrix& a) {
+  using Wide = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const Wide wide = Eigen::MatrixXd(a).cast<long double>();
+  const Eigen::LDLT<Wide> ldlt(wide);
+  EXPECT_EQ(ldlt.info(), Eigen::Success);
+  return ldlt.solve(Wide::Identity(a.rows(), a.cols())).cast<double>();
+}
+
+// J as a dense 3m x dofs matrix: the frame of contact k on its node's dofs.
+Eigen::MatrixXd dense_jacobian(const std::vector<ContactPoint>& points, int dofs) {
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(points.size()), dofs);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    j.block<3, 3>(3 * static_cast<Eigen::Index>(k), 3 * points[k].node) = points[k].frame;
+  return j;
+}
+
+// Impulses of a plausible size (nN s) that differ from contact to contact.
+VecX test_impulses(std::size_t contacts) {
+  VecX p(3 * static_cast<Eigen::Index>(contacts));
+  for (Eigen::Index k = 0; k < p.size(); ++k) p[k] = 1e-9 * std::sin(1.0 + 0.7 * static_cast<double>(k));
+  return p;
+}
+
+double max_relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& ref) {
+  return (a - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
+}
+
+TEST(ContactOperator, DelassusAndResponseMatchDenseReference) {
+  const ContactScene cs = crawling_worm();
+  const int dofs = static_cast<int>(cs.a.rows());
+  ASSERT_GE(cs.points.size(), 4u) << "the worm should lie on the floor";
+
+  SparseLdlt ldlt;
+  ldlt.analyse(cs.a);
+  ASSERT_TRUE(ldlt.factorize(cs.a));
+  ContactOperatorWork work;
+  Eigen::MatrixXd w;
+  delassus_operator(ldlt, cs.points, work, w);
+  const VecX p = test_impulses(cs.points.size());
+  const VecX dv0 = VecX::LinSpaced(dofs, -1e-6, 1e-6);
+  VecX dv = dv0;
+  add_contact_response(ldlt, cs.points, p, work, dv);
+
+  const Eigen::MatrixXd a_inv = dense_inverse(cs.a);
+  const Eigen::MatrixXd j = dense_jacobian(cs.points, dofs);
+  const Eigen::MatrixXd w_ref = j * a_inv * j.transpose();
+  const VecX dv_ref = dv0 + a_inv * (j.transpose() * p);
+
+  EXPECT_LT(max_relative(w, w_ref), 1e-10);
+  EXPECT_LT(max_relative(dv - dv0, dv_ref - dv0), 1e-10);
+  EXPECT_TRUE(w == w.transpose()) << "W must be exactly symmetric";
+}
+
+TEST(ContactOperator, DiagonalMassMatchesDenseReference) {
+  // Symplectic Euler: A = M.
+  const ContactScene cs = crawling_worm();
+  const VecX& mass = cs.model->mass();
+  const int dofs = static_cast<int>(mass.size());
+  Eigen::MatrixXd w;
+  delassus_operator(mass, cs.points, w);
+  const VecX p = test_impulses(cs.points.size());
+  VecX dv = VecX::Zero(dofs);
+  add_contact_response(mass, cs.points, p, dv);
+
+  const Eigen::MatrixXd j = dense_jacobian(cs.points, dofs);
+  const Eigen::MatrixXd w_ref = j * mass.cwiseInverse().asDiagonal() * j.transpose();
+  const VecX dv_ref = mass.cwiseInverse().asDiagonal() * (j.transpose() * p);
+  EXPECT_LT(max_relative(w, w_ref), 1e-14);
+  EXPECT_LT(max_relative(dv, dv_ref), 1e-14);
+}
+
+TEST(SparseLdlt, InverseSubmatrixAndSolveMatchDenseInverse) {
+  const ContactScene cs = crawling_worm();
+  const int dofs = static_cast<int>(cs.a.rows());
+  SparseLdlt ldlt;
+  ldlt.analyse(cs.a);
+  ASSERT_TRUE(ldlt.factorize(cs.a));
+  const Eigen::MatrixXd a_inv = dense_inverse(cs.a);
+
+  // Any subset in any order, not a whole number of solve blocks.
+  std::vector<int> dofs_wanted;
+  for (int d = dofs - 1; d >= 0; d -= 5) dofs_wanted.push_back(d);
+  dofs_wanted.push_back(1);
+  dofs_wanted.push_back(3);
+  ASSERT_NE(dofs_wanted.size() % 4, 0u);
+  Eigen::MatrixXd sub;
+  ldlt.inverse_submatrix(dofs_wanted, sub);
+  const Eigen::Index q = static_cast<Eigen::Index>(dofs_wanted.size());
+  Eigen::MatrixXd ref(q, q);
+  for (Eigen::Index r = 0; r < q; ++r)
+    for (Eigen::Index c = 0; c < q; ++c)
+      ref(r, c) = a_inv(dofs_wanted[static_cast<std::size_t>(r)], dofs_wanted[static_cast<std::size_t>(c)]);
+  EXPECT_LT(max_relative(sub, ref), 1e-10);
+  EXPECT_TRUE(sub == sub.transpose());
+
+  const VecX b = VecX::LinSpaced(dofs, -1.0, 2.0).cwiseProduct(cs.model->mass());
+  VecX x;
+  ldlt.solve(b, x);
+  EXPECT_LT(max_relative(x, a_inv * b), 1e-10);
+
+  EXPECT_THROW(ldlt.inverse_submatrix({0, 5, 0}, sub), std::invalid_argument);
+  EXPECT_THROW(ldlt.inverse_submatrix({dofs}, sub), std::invalid_argument);
+  ldlt.inverse_submatrix({}, sub);
+  EXPECT_EQ(sub.size(), 0);
+
+  // Not positive definite: reported, and the factor is not used.
+  const SparseMatrix negative = -cs.a;
+  EXPECT_FALSE(ldlt.factorize(negative));
+  EXPECT_THROW(ldlt.solve(b, x), std::logic_error);
 }
 
 }  // namespace

@@ -1,12 +1,14 @@
 // Integrators and contact in whole steps, against analytic mechanics: energy
 // behaviour of undamped springs, a block on an incline (Coulomb stick and
-// slip), determinism and the divergence guard.
+// slip), a crawling step against the linear system it solves, determinism and
+// the divergence guard.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <numbers>
 
+#include "physics/contact_operator.hpp"
 #include "physics/forces.hpp"
 #include "physics/integrator.hpp"
 #include "physics/sine_driver.hpp"
@@ -182,6 +184,61 @@ TEST(Contact, BlockOnInclineSlidesWithCoulombAcceleration) {
     EXPECT_NEAR(r.acceleration, expected, 0.02 * expected) << deg << " deg";
     EXPECT_GT(r.lowest, -1e-9) << "penetration at " << deg << " deg";
     EXPECT_GE(r.most_negative_normal, 0.0);
+  }
+}
+
+// One whole step with floor contacts against the implicit system it claims
+// to solve, rebuilt here from the state before the step with
+// setFromTriplets (the Stepper scatters into a fixed pattern instead) and
+// applied as a dense matrix:
+//   A (v' - v) = dt (f - dt K v) + J^T p,
+// p the step's contact impulses in its contact frames. This checks the free
+// motion, the contact impulses' velocity correction and the assembly
+// together.
+TEST(ContactStep, VelocityChangeSolvesTheImplicitSystemWithTheContactImpulses) {
+  for (auto kind : {lp::IntegratorKind::implicit_euler_cholmod, lp::IntegratorKind::implicit_euler_cg}) {
+    SCOPED_TRACE(lp::to_string(kind));
+    lp::ModelParams p;
+    p.body.rings = 13;
+    p.integrator = kind;
+    const lp::Model m = lp::Model::worm(p);
+    lp::Stepper stepper(m);
+    lp::State s = m.initial_state({});
+    lp::SineDriverParams drive;
+    lp::State before;
+    for (int k = 0; k < 60; ++k) {
+      s.theta = lp::sine_theta(drive, s.time);
+      before = s;
+      stepper.step(s);
+    }
+    ASSERT_GE(s.contact_nodes.size(), 4u);
+
+    lp::ForceAssembly f;
+    lp::assemble_forces(m, before.x, before.v, before.theta, true, f);
+    const int dofs = 3 * m.node_count();
+    lp::Triplets t;
+    for (int i = 0; i < dofs; ++i) t.emplace_back(i, i, m.mass()[i]);
+    for (const lp::Triplet& d : f.damping) t.emplace_back(d.row(), d.col(), p.dt * d.value());
+    for (const lp::Triplet& k : f.stiffness) t.emplace_back(k.row(), k.col(), p.dt * p.dt * k.value());
+    lp::SparseMatrix a(dofs, dofs);
+    a.setFromTriplets(t.begin(), t.end());
+    lp::SparseMatrix k(dofs, dofs);
+    k.setFromTriplets(f.stiffness.begin(), f.stiffness.end());
+    const lp::VecX rhs = p.dt * (f.force - p.dt * (k * before.v));
+
+    const std::vector<lp::Vec3> centres = lp::ring_centres(m, before.x);
+    lp::VecX jt_p = lp::VecX::Zero(dofs);
+    for (std::size_t c = 0; c < s.contact_nodes.size(); ++c) {
+      const int n = s.contact_nodes[c];
+      jt_p.segment<3>(3 * n) +=
+          lp::floor_frame(m, centres, n).transpose() * s.contact_impulse.segment<3>(3 * static_cast<Eigen::Index>(c));
+    }
+    ASSERT_GT(jt_p.norm(), 0.0);
+    const lp::VecX residual = Eigen::MatrixXd(a) * (s.v - before.v) - rhs - jt_p;
+    // CG stops at a relative residual of cg_tolerance = 1e-10 of the free
+    // motion; the direct solves are backward stable (measured: 2.4e-12
+    // CHOLMOD, 3.8e-12 CG).
+    EXPECT_LT(residual.norm() / (rhs.norm() + jt_p.norm()), 1e-10);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -414,6 +415,32 @@ TEST(FemDerivatives, OffModeContributesNothing) {
   hex_add_stiffness(s.e, FemMode::off, lame, s.x, true, t);
   hex_add_stiffness(s.e, FemMode::off, lame, s.x, false, t);
   EXPECT_TRUE(t.empty());
+}
+
+// The integrators assemble force and stiffness in one call that shares the
+// polar decompositions; it must give exactly what the two separate calls give
+// (the same numbers to the bit, the same triplets in the same order).
+TEST(FemDerivatives, CombinedForceAndStiffnessEqualSeparateCalls) {
+  const Lame lame = soft();
+  for (bool inverted : {false, true})
+    for (FemMode mode : {FemMode::off, FemMode::linear, FemMode::corotational})
+      for (bool exact : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << "mode " << static_cast<int>(mode) << (exact ? " exact" : "")
+                                          << (inverted ? " inverted" : ""));
+        const Scene s = scattered_scene(77, inverted);
+        VecX f1 = VecX::Constant(s.x.size(), 0.25), f2 = f1;  // start non-zero: the calls add
+        Triplets t1, t2;
+        hex_add_force(s.e, mode, lame, s.x, f1);
+        hex_add_stiffness(s.e, mode, lame, s.x, exact, t1);
+        hex_add_force_and_stiffness(s.e, mode, lame, s.x, exact, f2, t2);
+        EXPECT_EQ(std::memcmp(f1.data(), f2.data(), sizeof(double) * static_cast<std::size_t>(f1.size())), 0);
+        ASSERT_EQ(t1.size(), t2.size());
+        for (std::size_t k = 0; k < t1.size(); ++k) {
+          ASSERT_EQ(t1[k].row(), t2[k].row()) << k;
+          ASSERT_EQ(t1[k].col(), t2[k].col()) << k;
+          ASSERT_EQ(std::memcmp(&t1[k].value(), &t2[k].value(), sizeof(double)), 0) << k;
+        }
+      }
 }
 
 TEST(FemDerivatives, CorotationalMatchesLinearAtSmallStrain) {
