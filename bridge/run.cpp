@@ -272,12 +272,8 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
   j["speed_mm_per_s"] = 1e3 * summary.gait.speed_m_per_s;
   // Net centroid displacement in any direction: a worm that turns (or swims
   // off its initial heading) still shows how far it got.
-  const auto centroid = [](const physics::MidlineFrame& f) {
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (const Eigen::Vector2d& q : f.points) c += q;
-    return Eigen::Vector2d(c / static_cast<double>(f.points.size()));
-  };
-  j["displacement_mm"] = 1e3 * (centroid(frames.back()) - centroid(frames.front())).norm();
+  j["displacement_mm"] =
+      1e3 * (physics::wire_centroid(frames.back().points) - physics::wire_centroid(frames.front().points)).norm();
   j["frequency_hz"] = summary.gait.frequency_hz;
   j["wavelength_body_lengths"] = summary.gait.wavelength_body_lengths;
   j["wave_direction"] = summary.gait.wave_direction;

@@ -11,16 +11,6 @@ TouchForce touch_at(const std::vector<TouchStimulus>& touches, double t) {
   return f;
 }
 
-namespace {
-
-Eigen::Vector2d centroid(const physics::MidlineFrame& f) {
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& p : f.points) sum += p;
-  return sum / static_cast<double>(f.points.size());
-}
-
-}  // namespace
-
 std::optional<double> reversal_latency(const std::vector<physics::MidlineFrame>& frames, double onset,
                                        double threshold_m) {
   double travel = 0.0, best = 0.0, best_time = onset;
@@ -28,8 +18,9 @@ std::optional<double> reversal_latency(const std::vector<physics::MidlineFrame>&
   for (const physics::MidlineFrame& f : frames) {
     if (f.time < onset || f.points.size() < 2) continue;
     if (last) {
-      const Eigen::Vector2d axis = last->points.front() - centroid(*last);  // tail -> head
-      if (axis.norm() > 0.0) travel += (centroid(f) - centroid(*last)).dot(axis.normalized());
+      const Eigen::Vector2d from = physics::wire_centroid(last->points);
+      const Eigen::Vector2d axis = last->points.front() - from;  // tail -> head
+      if (axis.norm() > 0.0) travel += (physics::wire_centroid(f.points) - from).dot(axis.normalized());
     }
     last = &f;
     if (travel > best || f.time == onset) {

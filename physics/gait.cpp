@@ -109,19 +109,6 @@ void validate(const std::vector<MidlineFrame>& frames, const Eigen::Vector2d& he
   }
 }
 
-// Arc-length weighted centroid, i.e. the centre of mass of a uniform wire
-// along the midline. Unlike the plain mean of the points it hardly moves when
-// a tracker spaces its samples unevenly along the body.
-Eigen::Vector2d wire_centroid(const std::vector<Eigen::Vector2d>& pts) {
-  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
-  double length = 0.0;
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    const double seg = (pts[i + 1] - pts[i]).norm();
-    moment += seg * 0.5 * (pts[i] + pts[i + 1]);
-    length += seg;
-  }
-  return moment / length;
-}
 
 // Sample times relative to the first frame with their quadrature weights and
 // an orthonormal basis (under those weights) of constant and linear trends.
@@ -449,6 +436,20 @@ void measure_undulation(const std::vector<MidlineFrame>& frames, const Eigen::Ma
 }
 
 }  // namespace
+
+// Arc-length weighted centroid, i.e. the centre of mass of a uniform wire
+// along the midline. Unlike the plain mean of the points it hardly moves when
+// a tracker spaces its samples unevenly along the body.
+Eigen::Vector2d wire_centroid(const std::vector<Eigen::Vector2d>& pts) {
+  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double seg = (pts[i + 1] - pts[i]).norm();
+    moment += seg * 0.5 * (pts[i] + pts[i + 1]);
+    length += seg;
+  }
+  return moment / length;
+}
 
 std::vector<double> midline_curvature(const std::vector<Eigen::Vector2d>& points) {
   if (points.size() < 3) return {};

@@ -36,6 +36,10 @@ struct GaitMetrics {
 // Throws std::invalid_argument for fewer than 2 frames, frames of unequal or
 // fewer than 3 points, non-increasing or non-finite times, non-finite points,
 // a midline of zero length, or a zero or non-finite heading.
+// Arc-length weighted centroid of a midline: the centre of mass of a
+// uniform wire along it (needs >= 2 points of non-zero total length).
+Eigen::Vector2d wire_centroid(const std::vector<Eigen::Vector2d>& points);
+
 GaitMetrics measure_gait(const std::vector<MidlineFrame>& frames, const Eigen::Vector2d& heading);
 
 // Signed curvature (1/m) at each interior midline point (size points - 2):
