@@ -180,20 +180,23 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
     stimuli << std::setprecision(9) << "time_s,stimulus,kind,event,position,anterior_uN,posterior_uN\n";
   }
   TouchForce touch;
+  std::vector<char> active(scene.touches.size(), 0);  // each stimulus on at the last sample
   for (std::int64_t tick = 0; tick < ticks; ++tick) {
     if (rig) {
       const double t = state.time;
-      // What the touch sensors feel at this step's sample; a change is logged.
+      // What the touch sensors feel at this step's sample. Every onset and
+      // end is logged, even of a touch that leaves the sum unchanged (a
+      // 0 uN control).
       const TouchForce now = touch_at(scene.touches, t);
+      for (std::size_t i = 0; i < scene.touches.size(); ++i) {
+        const TouchStimulus& s = scene.touches[i];
+        const bool on = t >= s.time && t < s.time + s.duration;
+        if (on == (active[i] != 0)) continue;
+        active[i] = on;
+        stimuli << t << ',' << i << ",touch," << (on ? "on," : "off,") << s.position << ',' << now.anterior_uN << ','
+                << now.posterior_uN << '\n';
+      }
       if (now.anterior_uN != touch.anterior_uN || now.posterior_uN != touch.posterior_uN) {
-        for (std::size_t i = 0; i < scene.touches.size(); ++i) {
-          const TouchStimulus& s = scene.touches[i];
-          const bool on = t >= s.time && t < s.time + s.duration;
-          const bool was = tick > 0 && t - nd.neural_dt >= s.time && t - nd.neural_dt < s.time + s.duration;
-          if (on == was) continue;
-          stimuli << t << ',' << i << ",touch," << (on ? "on," : "off,") << s.position << ',' << now.anterior_uN
-                  << ',' << now.posterior_uN << '\n';
-        }
         touch = now;
         rig->loop->set_touch(touch.anterior_uN, touch.posterior_uN);
       }

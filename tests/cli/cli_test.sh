@@ -60,6 +60,9 @@ done
 for f in trajectory.csv neurons.csv muscles.csv; do
   check "rtl and hls give identical $f" "cmp -s '$work/n-rtl/$f' '$work/n-hls/$f'"
 done
+# A 0 uN control touch changes no force, but its onset and end are logged.
+"$bin" run "$data/neural-touch-control.json" --out "$work/tc" -q
+check "a control touch is logged on and off" "grep -q ',0,touch,on,' '$work/tc/stimuli.csv' && grep -q ',0,touch,off,' '$work/tc/stimuli.csv'"
 # Every neuron ablated: the engine runs an empty network, the body lies still.
 for b in rtl hls float; do
   "$bin" run "$data/neural-empty.json" --out "$work/e-$b" --backend $b -q
