@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace lockworm::neural {
 
@@ -73,6 +75,19 @@ ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physi
     : model_(model), state_(state), stepper_(stepper), backend_(backend), encoder_(encoder), settings_(settings) {
   applied_ = physics::VecX::Zero(physics::kMuscleCount);
   next_ = physics::VecX::Zero(physics::kMuscleCount);
+}
+
+void ClosedLoop::restore(const LoopSnapshot& s) {
+  if (s.applied.size() != applied_.size() || s.next.size() != next_.size())
+    throw std::invalid_argument("ClosedLoop::restore: theta has " + std::to_string(s.applied.size()) + " and " +
+                                std::to_string(s.next.size()) + " entries, expected " +
+                                std::to_string(applied_.size()));
+  applied_ = s.applied;
+  next_ = s.next;
+  steps_ = s.steps;
+  touch_anterior_uN_ = s.touch_anterior_uN;
+  touch_posterior_uN_ = s.touch_posterior_uN;
+  impulses_ = s.impulses;
 }
 
 void ClosedLoop::add_impulse(int neuron, double mV) { impulses_.emplace_back(neuron, mV); }

@@ -46,6 +46,17 @@ struct LoopSettings {
   double muscle_gain = 2000.0;  // physics theta per unit of engine theta (the decoder's one gain)
 };
 
+// The loop's own state between two neural steps (the engine's and the
+// body's are saved by their owners).
+struct LoopSnapshot {
+  physics::VecX applied;  // theta of the interval just run
+  physics::VecX next;     // theta of the coming interval (the one-step delay)
+  int64_t steps = 0;
+  double touch_anterior_uN = 0.0;
+  double touch_posterior_uN = 0.0;
+  std::vector<std::pair<int, double>> impulses;  // pending one-step drives
+};
+
 class ClosedLoop {
  public:
   ClosedLoop(const physics::Model& model, physics::State& state, physics::Stepper& stepper, NeuralBackend& backend,
@@ -62,6 +73,12 @@ class ClosedLoop {
   }
   // One neural step and the physics steps of its interval.
   void advance();
+
+  LoopSnapshot snapshot() const {
+    return {applied_, next_, steps_, touch_anterior_uN_, touch_posterior_uN_, impulses_};
+  }
+  // Throws std::invalid_argument when theta has the wrong size.
+  void restore(const LoopSnapshot& snapshot);
 
   int64_t neural_steps() const { return steps_; }
   const physics::VecX& applied_theta() const { return applied_; }  // physics theta during the last interval

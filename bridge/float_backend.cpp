@@ -11,11 +11,13 @@
 // What it deliberately does differently: s(V) is the logistic itself, not
 // the engine's 256-entry table of it, because the table is one of the
 // quantisations being measured.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -244,6 +246,29 @@ class FloatBackend final : public NeuralBackend {
   double theta(int muscle) const override { return theta_.at(static_cast<std::size_t>(muscle)); }
   uint32_t last_step_cycles() const override { return 0; }
   int64_t saturations() const override { return 0; }
+
+  EngineSnapshot snapshot() const override {
+    EngineSnapshot s{"float", {}, {}};
+    s.reals.insert(s.reals.end(), v_.begin(), v_.end());
+    s.reals.insert(s.reals.end(), theta_.begin(), theta_.end());
+    s.reals.insert(s.reals.end(), drive_.begin(), drive_.end());
+    s.integers.assign(on_.begin(), on_.end());
+    return s;
+  }
+
+  void restore(const EngineSnapshot& s) override {
+    const std::size_t want = v_.size() + theta_.size() + drive_.size();
+    if (s.backend != "float" || s.reals.size() != want || s.integers.size() != on_.size())
+      throw std::invalid_argument("restore: the snapshot is of a " + s.backend + " engine with " +
+                                  std::to_string(s.reals.size()) + " values; this float engine needs " +
+                                  std::to_string(want));
+    auto r = s.reals.begin();
+    std::copy_n(r, v_.size(), v_.begin());
+    std::copy_n(r + static_cast<std::ptrdiff_t>(v_.size()), theta_.size(), theta_.begin());
+    std::copy_n(r + static_cast<std::ptrdiff_t>(v_.size() + theta_.size()), drive_.size(), drive_.begin());
+    for (std::size_t i = 0; i < on_.size(); ++i) on_[i] = s.integers[i] != 0 ? 1 : 0;
+    refresh_outputs();
+  }
 
  private:
   double output(std::size_t i, double v, bool on) const {

@@ -1,6 +1,8 @@
 #include "bridge/neural_backend.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace lockworm::neural {
 namespace {
@@ -58,6 +60,43 @@ double FixedPointBackend::potential_mV(int neuron) const {
 
 bool FixedPointBackend::latched(int neuron) const {
   return (v_words_.at(static_cast<std::size_t>(neuron)) >> 16) & 1u;
+}
+
+EngineSnapshot FixedPointBackend::snapshot() const {
+  // The words mirrored after the last step and the drive last written are
+  // exactly what the engine holds (the host port is the only writer), so
+  // saving needs no extra bus traffic.
+  EngineSnapshot s{name_, {}, {}};
+  s.integers.reserve(v_words_.size() + theta_words_.size() + drive_.size() + 2);
+  s.integers.push_back(cycles_);
+  s.integers.push_back(saturations_);
+  for (uint32_t w : v_words_) s.integers.push_back(w);
+  for (int16_t w : theta_words_) s.integers.push_back(w);
+  for (int32_t w : drive_) s.integers.push_back(w);
+  return s;
+}
+
+void FixedPointBackend::restore(const EngineSnapshot& s) {
+  const std::size_t want = 2 + v_words_.size() + theta_words_.size() + drive_.size();
+  if (s.backend != name_ || s.integers.size() != want || !s.reals.empty())
+    throw std::invalid_argument("restore: the snapshot is of a " + s.backend + " engine with " +
+                                std::to_string(s.integers.size()) + " words; this " + name_ + " engine needs " +
+                                std::to_string(want));
+  std::size_t k = 0;
+  cycles_ = static_cast<uint32_t>(s.integers[k++]);
+  saturations_ = s.integers[k++];
+  for (std::size_t i = 0; i < v_words_.size(); ++i) {
+    v_words_[i] = static_cast<uint32_t>(s.integers[k++]);
+    port_->write(hls::address(hls::kRegionV, static_cast<uint32_t>(i)), v_words_[i]);
+  }
+  for (std::size_t m = 0; m < theta_words_.size(); ++m) {
+    theta_words_[m] = static_cast<int16_t>(s.integers[k++]);
+    port_->write(hls::address(hls::kRegionTheta, static_cast<uint32_t>(m)), static_cast<uint16_t>(theta_words_[m]));
+  }
+  for (std::size_t i = 0; i < drive_.size(); ++i) {
+    drive_[i] = static_cast<int32_t>(s.integers[k++]);
+    port_->write(hls::address(hls::kRegionIExt, static_cast<uint32_t>(i)), static_cast<uint16_t>(drive_[i]));
+  }
 }
 
 double FixedPointBackend::theta(int muscle) const { return from_k(theta_words_.at(static_cast<std::size_t>(muscle))); }

@@ -17,6 +17,15 @@
 
 namespace lockworm::neural {
 
+// Everything a backend's next step depends on besides its configuration,
+// as plain numbers each backend packs in its own order: what a checkpoint
+// saves and a resumed run restores.
+struct EngineSnapshot {
+  std::string backend;
+  std::vector<double> reals;
+  std::vector<std::int64_t> integers;
+};
+
 class NeuralBackend {
  public:
   virtual ~NeuralBackend() = default;
@@ -38,6 +47,12 @@ class NeuralBackend {
   // hls backend reports the formula; float has none: 0).
   virtual uint32_t last_step_cycles() const = 0;
   virtual int64_t saturations() const = 0;
+
+  // The dynamic state, and its restoration into a backend built from the
+  // same network and dt. restore() throws std::invalid_argument for a
+  // snapshot of another backend or another network size.
+  virtual EngineSnapshot snapshot() const = 0;
+  virtual void restore(const EngineSnapshot& snapshot) = 0;
 };
 
 // A fixed-point engine (rtl or hls) behind its host port: the compiled image
@@ -55,6 +70,10 @@ class FixedPointBackend final : public NeuralBackend {
   double theta(int muscle) const override;
   uint32_t last_step_cycles() const override { return cycles_; }
   int64_t saturations() const override { return saturations_; }
+  // The engine's state is read back and written through the host port, as
+  // a host would save and reload a real FPGA: V and latch, theta, I_ext.
+  EngineSnapshot snapshot() const override;
+  void restore(const EngineSnapshot& snapshot) override;
 
   hls::HostPort& port() { return *port_; }
 

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <system_error>
 
 #include "bridge/backends.hpp"
+#include "bridge/checkpoint.hpp"
 #include "bridge/closed_loop.hpp"
 #include "bridge/scene_model.hpp"
 #include "bridge/wcon.hpp"
@@ -81,13 +83,12 @@ struct NeuralRig {
   neural::RtlHostPort* rtl = nullptr;  // when the backend is the RTL
   std::unique_ptr<neural::SensoryEncoder> encoder;
   std::unique_ptr<neural::ClosedLoop> loop;
-  std::ofstream neurons;
-  std::ofstream muscles;
+  std::ostringstream neurons;
+  std::ostringstream muscles;
 };
 
 std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& options, const physics::Model& model,
-                                    physics::State& state, physics::Stepper& stepper, const fs::path& dir,
-                                    const std::string& backend) {
+                                    physics::State& state, physics::Stepper& stepper, const std::string& backend) {
   const NeuralDriver& nd = scene.neural;
   auto rig = std::make_unique<NeuralRig>();
   rig->circuit = scene_circuit(scene);
@@ -111,8 +112,6 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
   ls.muscle_gain = nd.muscle_gain;
   rig->loop = std::make_unique<neural::ClosedLoop>(model, state, stepper, *rig->backend, *rig->encoder, ls);
 
-  rig->neurons.open(dir / "neurons.csv");
-  rig->muscles.open(dir / "muscles.csv");
   rig->neurons << std::setprecision(9) << "time_s";
   for (const neural::Neuron& n : rig->circuit.network.neurons) rig->neurons << ',' << n.name << "_mV";
   rig->neurons << '\n';
@@ -131,202 +130,376 @@ void write_neural_row(NeuralRig& rig, double t) {
   rig.muscles << '\n';
 }
 
-}  // namespace
+void write_file(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+}
 
-RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptions& options) {
-  check_output_dir(out_dir);
-  const physics::Model model = physics::Model::worm(scene.physics);
-  physics::State state = model.initial_state(scene.pose);
-  physics::Stepper stepper(model);
-  StagingDir staging(out_dir);
-  std::ofstream trajectory(staging.path() / "trajectory.csv");
-  trajectory << std::setprecision(9);
-  write_trajectory_header(trajectory, model.node_count());
-  write_trajectory_row(trajectory, state);
-  std::vector<physics::MidlineFrame> frames{midline(model, state)};
-  const Eigen::Vector2d heading(std::cos(scene.pose.heading), std::sin(scene.pose.heading));
+// One run of a scene, tick by tick. A tick is one neural step with its
+// physics steps, or one physics step without an engine. Everything a tick
+// depends on is a member, so that checkpoint() and restore() capture it
+// whole. The text outputs are kept in memory until the end: a run that
+// stops early, however it stops, leaves no half-written file.
+class SceneRun {
+ public:
+  SceneRun(const Scene& scene, const std::string& backend, const RunOptions& options)
+      : scene_(scene),
+        options_(options),
+        backend_(backend),
+        model_(physics::Model::worm(scene.physics)),
+        state_(model_.initial_state(scene.pose)),
+        stepper_(model_),
+        heading_(std::cos(scene.pose.heading), std::sin(scene.pose.heading)) {
+    const NeuralDriver& nd = scene.neural;
+    trajectory_ << std::setprecision(9);
+    write_trajectory_header(trajectory_, model_.node_count());
+    write_trajectory_row(trajectory_, state_);
+    frames_.push_back(midline(model_, state_));
+    if (nd.enabled) rig_ = make_rig(scene, options, model_, state_, stepper_, backend);
+    per_tick_ = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
+    ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
+    summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
+    if (!scene.touches.empty())
+      stimuli_ << std::setprecision(9) << "time_s,stimulus,kind,event,position,anterior_uN,posterior_uN\n";
+    active_.assign(scene.touches.size(), 0);
+  }
 
+  std::int64_t tick() const { return tick_; }
+  std::int64_t ticks() const { return ticks_; }
+  double tick_seconds() const { return per_tick_ * scene_.physics.dt; }
+
+  void advance() {
+    const NeuralDriver& nd = scene_.neural;
+    if (rig_) {
+      const double t = state_.time;
+      // What the touch sensors feel at this step's sample. Every onset and
+      // end is logged, even of a touch that leaves the sum unchanged (a
+      // 0 uN control).
+      const TouchForce now = touch_at(scene_.touches, t);
+      for (std::size_t i = 0; i < scene_.touches.size(); ++i) {
+        const TouchStimulus& s = scene_.touches[i];
+        const bool on = t >= s.time && t < s.time + s.duration;
+        if (on == (active_[i] != 0)) continue;
+        active_[i] = on;
+        stimuli_ << t << ',' << i << ",touch," << (on ? "on," : "off,") << s.position << ',' << now.anterior_uN << ','
+                 << now.posterior_uN << '\n';
+      }
+      if (now.anterior_uN != touch_.anterior_uN || now.posterior_uN != touch_.posterior_uN) {
+        touch_ = now;
+        rig_->loop->set_touch(touch_.anterior_uN, touch_.posterior_uN);
+      }
+      if (rig_->rtl && !options_.trace_fst.empty())
+        rig_->rtl->set_tracing(t >= options_.trace_from && t <= options_.trace_to);
+      if (nd.fault_hang_at_step == tick_ + 1)
+        static_cast<neural::FixedPointBackend&>(*rig_->backend).port().arm_hang_fault();
+      try {
+        rig_->loop->advance();
+      } catch (const hls::EngineHangError& e) {
+        throw std::runtime_error(scene_.source + ": neural step " + std::to_string(tick_ + 1) + " at t = " +
+                                 std::to_string(t) + " s: " + e.what());
+      }
+      const std::uint32_t cycles = rig_->backend->last_step_cycles();
+      summary_.cycles_per_step = std::max(summary_.cycles_per_step, cycles);
+      summary_.engine_cycles += cycles;
+      if (backend_ != "float") {
+        const double slack = 1e9 * nd.neural_dt - 1e9 * cycles / nd.fpga_clock_hz;
+        summary_.deadline_slack_ns = std::min(summary_.deadline_slack_ns, slack);
+        if (slack < 0.0) {
+          const std::string what = "neural step " + std::to_string(tick_ + 1) + " needs " + std::to_string(cycles) +
+                                   " cycles = " + std::to_string(1e9 * cycles / nd.fpga_clock_hz) +
+                                   " ns at the FPGA clock, more than the neural dt of " +
+                                   std::to_string(1e9 * nd.neural_dt) + " ns";
+          if (nd.require_realtime_hardware)
+            throw std::runtime_error(scene_.source + ": driver.require_realtime_hardware: " + what);
+          if (!warned_deadline_ && options_.on_warning) options_.on_warning(what + " (real-time hardware would miss it)");
+          warned_deadline_ = true;
+        }
+      }
+      write_neural_row(*rig_, t);
+    } else {
+      state_.theta = physics::sine_theta(scene_.driver, state_.time);
+      stepper_.step(state_);
+    }
+    summary_.max_contacts = std::max(summary_.max_contacts, static_cast<int>(state_.contact_nodes.size()));
+    summary_.max_contact_sweeps = std::max(summary_.max_contact_sweeps, state_.contact_sweeps);
+    if (!state_.contact_converged) ++summary_.unconverged_contact_steps;
+    linear_iterations_ += state_.linear_iterations;
+    ++tick_;
+    const std::int64_t done = tick_ * per_tick_;
+    if (done % scene_.run.trajectory_every == 0 || tick_ == ticks_) {
+      write_trajectory_row(trajectory_, state_);
+      frames_.push_back(midline(model_, state_));
+      if (options_.on_frame) options_.on_frame(state_.time);
+    }
+  }
+
+  nlohmann::json checkpoint() const {
+    nlohmann::json j;
+    j["scene_source"] = scene_.source;
+    j["scene"] = scene_.resolved;
+    j["backend"] = backend_;
+    j["tick"] = tick_;
+    j["ticks"] = ticks_;
+    j["state"] = to_json(state_);
+    j["frames"] = to_json(frames_);
+    j["run"] = {{"max_contacts", summary_.max_contacts},
+                {"max_contact_sweeps", summary_.max_contact_sweeps},
+                {"unconverged_contact_steps", summary_.unconverged_contact_steps},
+                {"cycles_per_step", summary_.cycles_per_step},
+                {"engine_cycles", summary_.engine_cycles},
+                {"deadline_slack_ns", summary_.deadline_slack_ns},
+                {"warned_deadline", warned_deadline_},
+                {"linear_iterations", linear_iterations_},
+                {"touch", {touch_.anterior_uN, touch_.posterior_uN}},
+                {"active", active_}};
+    j["outputs"] = {{"trajectory", trajectory_.str()}, {"stimuli", stimuli_.str()}};
+    if (rig_) {
+      j["loop"] = to_json(rig_->loop->snapshot());
+      j["engine"] = to_json(rig_->backend->snapshot());
+      j["outputs"]["neurons"] = rig_->neurons.str();
+      j["outputs"]["muscles"] = rig_->muscles.str();
+    }
+    return j;
+  }
+
+  // `what` names the checkpoint file in errors.
+  void restore(const nlohmann::json& j, const std::string& what) {
+    if (j.at("ticks").get<std::int64_t>() != ticks_ || j.at("backend").get<std::string>() != backend_)
+      throw CheckpointError(what + ": does not fit its own scene (ticks or backend differ)");
+    tick_ = j.at("tick").get<std::int64_t>();
+    if (tick_ < 0 || tick_ > ticks_) throw CheckpointError(what + ": tick " + std::to_string(tick_) + " out of range");
+    state_ = state_from_json(j.at("state"), model_.node_count(), what);
+    frames_ = frames_from_json(j.at("frames"));
+    const nlohmann::json& r = j.at("run");
+    summary_.max_contacts = r.at("max_contacts").get<int>();
+    summary_.max_contact_sweeps = r.at("max_contact_sweeps").get<int>();
+    summary_.unconverged_contact_steps = r.at("unconverged_contact_steps").get<std::int64_t>();
+    summary_.cycles_per_step = r.at("cycles_per_step").get<std::uint32_t>();
+    summary_.engine_cycles = r.at("engine_cycles").get<std::uint64_t>();
+    summary_.deadline_slack_ns = r.at("deadline_slack_ns").get<double>();
+    warned_deadline_ = r.at("warned_deadline").get<bool>();
+    linear_iterations_ = r.at("linear_iterations").get<double>();
+    touch_ = {r.at("touch").at(0).get<double>(), r.at("touch").at(1).get<double>()};
+    active_ = r.at("active").get<std::vector<char>>();
+    if (active_.size() != scene_.touches.size()) throw CheckpointError(what + ": stimulus count differs from its scene");
+    const nlohmann::json& out = j.at("outputs");
+    replace_text(trajectory_, out.at("trajectory").get<std::string>());
+    replace_text(stimuli_, out.at("stimuli").get<std::string>());
+    if (rig_) {
+      rig_->loop->restore(loop_from_json(j.at("loop")));
+      rig_->backend->restore(engine_from_json(j.at("engine")));
+      replace_text(rig_->neurons, out.at("neurons").get<std::string>());
+      replace_text(rig_->muscles, out.at("muscles").get<std::string>());
+    }
+  }
+
+  // Writes every output into `dir`.
+  RunSummary finish(const fs::path& dir) {
+    const NeuralDriver& nd = scene_.neural;
+    write_file(dir / "trajectory.csv", trajectory_.str());
+    if (!scene_.touches.empty()) write_file(dir / "stimuli.csv", stimuli_.str());
+    RunSummary summary = summary_;
+    if (rig_) {
+      write_file(dir / "neurons.csv", rig_->neurons.str());
+      write_file(dir / "muscles.csv", rig_->muscles.str());
+      summary.backend = backend_;
+      summary.circuit = rig_->circuit.name;
+      summary.neural_steps = ticks_;
+      summary.saturations = rig_->backend->saturations();
+    }
+    summary.steps = ticks_ * per_tick_;
+    summary.sim_seconds = state_.time;
+    summary.mean_linear_iterations =
+        summary.steps > 0 ? linear_iterations_ / static_cast<double>(summary.steps) : 0.0;
+    summary.gait = physics::measure_gait(frames_, heading_);
+    summary.body_length_m = scene_.physics.body.length;
+    // Only what the simulation determines: the same scene gives the same bytes.
+    // Wall-clock figures go to the terminal (lockworm run prints them).
+    nlohmann::json j;
+    j["scene"] = scene_.source;
+    j["sim_seconds"] = summary.sim_seconds;
+    j["steps"] = summary.steps;
+    j["distance_mm"] = 1e3 * summary.gait.distance_m;
+    j["speed_mm_per_s"] = 1e3 * summary.gait.speed_m_per_s;
+    // Net centroid displacement in any direction: a worm that turns (or swims
+    // off its initial heading) still shows how far it got.
+    j["displacement_mm"] =
+        1e3 * (physics::wire_centroid(frames_.back().points) - physics::wire_centroid(frames_.front().points)).norm();
+    j["frequency_hz"] = summary.gait.frequency_hz;
+    j["wavelength_body_lengths"] = summary.gait.wavelength_body_lengths;
+    j["wave_direction"] = summary.gait.wave_direction;
+    j["integrator"] = physics::to_string(scene_.physics.integrator);
+    j["nodes"] = model_.node_count();
+    j["max_contacts"] = summary.max_contacts;
+    j["max_contact_sweeps"] = summary.max_contact_sweeps;
+    j["unconverged_contact_steps"] = summary.unconverged_contact_steps;
+    j["mean_linear_iterations"] = summary.mean_linear_iterations;
+    j["trajectory"] = {{"file", "trajectory.csv"}, {"every_steps", scene_.run.trajectory_every},
+                       {"columns", "time_s then x, y, z (m) of every node"}};
+    if (rig_) {
+      j["backend"] = summary.backend;
+      j["circuit"] = summary.circuit;
+      j["neural_steps"] = summary.neural_steps;
+      j["neural_dt_s"] = nd.neural_dt;
+      j["rtl_cycles_per_step"] = summary.cycles_per_step;
+      j["fpga_clock_mhz"] = 1e-6 * nd.fpga_clock_hz;
+      j["deadline_slack_ns"] =
+          backend_ == "float" ? nlohmann::json(nullptr) : nlohmann::json(summary.deadline_slack_ns);
+      j["saturations"] = summary.saturations;
+      j["neuron_count"] = rig_->circuit.network.neurons.size();
+      j["ablated"] = nd.ablate;
+      j["neurons"] = {{"file", "neurons.csv"},
+                      {"columns", "time_s (the step's sample time) then V (mV) of every neuron"}};
+      j["muscles"] = {{"file", "muscles.csv"},
+                      {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "
+                                  "muscle_gain x theta one neural step later"}};
+    }
+    if (!scene_.touches.empty()) {
+      nlohmann::json responses = nlohmann::json::array();
+      for (const TouchStimulus& s : scene_.touches) {
+        const auto latency = reversal_latency(frames_, s.time);
+        responses.push_back({{"type", "touch"},
+                             {"time_s", s.time},
+                             {"position", s.position},
+                             {"force_uN", s.force_uN},
+                             {"reversal_latency_s", latency ? nlohmann::json(*latency) : nlohmann::json(nullptr)}});
+      }
+      j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses}};
+    }
+    write_wcon(dir / "trajectory.wcon", frames_, scene_.source);
+    j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
+    write_file(dir / "summary.json", j.dump(2) + '\n');
+    write_file(dir / "scene.resolved.json", scene_.resolved.dump(2) + '\n');
+    if (!options_.trace_fst.empty()) rig_.reset();  // closes the waveform
+    return summary;
+  }
+
+ private:
+  static void replace_text(std::ostringstream& out, const std::string& text) {
+    out.str("");
+    out << text;
+  }
+
+  const Scene& scene_;
+  RunOptions options_;
+  std::string backend_;
+  physics::Model model_;
+  physics::State state_;
+  physics::Stepper stepper_;
+  Eigen::Vector2d heading_;
+  std::unique_ptr<NeuralRig> rig_;
+  int per_tick_ = 1;
+  std::int64_t ticks_ = 0;
+  std::int64_t tick_ = 0;
+  std::ostringstream trajectory_;
+  std::ostringstream stimuli_;
+  std::vector<physics::MidlineFrame> frames_;
+  RunSummary summary_;  // the running maxima and sums; the rest is filled in by finish()
+  bool warned_deadline_ = false;
+  double linear_iterations_ = 0.0;
+  TouchForce touch_;
+  std::vector<char> active_;  // each touch on at the last sample
+};
+
+std::string run_backend(const Scene& scene, const RunOptions& options) {
   const NeuralDriver& nd = scene.neural;
   if (!nd.enabled && !options.backend.empty())
     throw SceneError("--backend: " + scene.source + " has no neural engine (driver.type is sine)");
   if (!nd.enabled && !options.trace_fst.empty())
     throw SceneError("--trace: " + scene.source + " has no neural engine (driver.type is sine)");
-  const std::string backend = options.backend.empty() ? nd.backend : options.backend;
+  if (!options.trace_fst.empty() && options.checkpoint_every > 0.0)
+    throw SceneError("--trace: cannot be combined with --checkpoint-every (a waveform cannot be resumed)");
+  if (!(options.checkpoint_every >= 0.0) || !std::isfinite(options.checkpoint_every))
+    throw SceneError("--checkpoint-every: must be a positive number of simulated seconds");
+  return options.backend.empty() ? nd.backend : options.backend;
+}
+
+// Runs `run` from its current tick to the end, checkpointing as asked,
+// then writes the outputs to out_dir through a staging folder.
+RunSummary complete(SceneRun& run, const fs::path& out_dir, const RunOptions& options) {
+  std::int64_t every = 0;
+  if (options.checkpoint_every > 0.0) {
+    every = std::llround(options.checkpoint_every / run.tick_seconds());
+    if (every < 1)
+      throw SceneError("--checkpoint-every: " + std::to_string(options.checkpoint_every) +
+                       " s is shorter than one step of this scene (" + std::to_string(run.tick_seconds()) + " s)");
+  }
+  const fs::path checkpoint = checkpoint_path(out_dir);
+  const auto start = std::chrono::steady_clock::now();
+  while (run.tick() < run.ticks()) {
+    run.advance();
+    if (every > 0 && run.tick() % every == 0 && run.tick() < run.ticks()) {
+      nlohmann::json j = run.checkpoint();
+      j["checkpoint_every_s"] = options.checkpoint_every;
+      write_checkpoint_file(checkpoint, j);
+      if (options.on_checkpoint) options.on_checkpoint(checkpoint);
+    }
+  }
+  const auto stop = std::chrono::steady_clock::now();
+  StagingDir staging(out_dir);
+  RunSummary summary = run.finish(staging.path());
+  summary.wall_seconds = std::chrono::duration<double>(stop - start).count();
+  summary.realtime_factor = summary.wall_seconds > 0 ? summary.sim_seconds / summary.wall_seconds : 0.0;
+  if (options.before_commit) options.before_commit(staging.path());
+  staging.commit();
+  // The run is complete; its checkpoint is superseded by the outputs.
+  std::error_code ignored;
+  if (every > 0) fs::remove(checkpoint, ignored);
+  return summary;
+}
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptions& options) {
+  check_output_dir(out_dir);
+  const std::string backend = run_backend(scene, options);
   // The waveform is written beside its final name and renamed on success.
-  RunOptions rig_options = options;
-  if (!options.trace_fst.empty()) rig_options.trace_fst = options.trace_fst + ".partial";
+  RunOptions run_options = options;
+  if (!options.trace_fst.empty()) run_options.trace_fst = options.trace_fst + ".partial";
   struct PartialTrace {
     std::string path;
     ~PartialTrace() {
       std::error_code ignored;
       if (!path.empty()) fs::remove(path, ignored);
     }
-  } partial_trace{rig_options.trace_fst};
-  std::unique_ptr<NeuralRig> rig;
-  if (nd.enabled) rig = make_rig(scene, rig_options, model, state, stepper, staging.path(), backend);
-  // One tick is one neural step (and its physics steps) or one physics step.
-  const int per_tick = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
-  const auto ticks = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick * scene.physics.dt)));
-  const std::int64_t steps = ticks * per_tick;
-
-  RunSummary summary;
-  summary.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
-  bool warned_deadline = false;
-  double linear_iterations = 0.0;
-  const auto start = std::chrono::steady_clock::now();
-  std::ofstream stimuli;
-  if (!scene.touches.empty()) {
-    stimuli.open(staging.path() / "stimuli.csv");
-    stimuli << std::setprecision(9) << "time_s,stimulus,kind,event,position,anterior_uN,posterior_uN\n";
-  }
-  TouchForce touch;
-  std::vector<char> active(scene.touches.size(), 0);  // each stimulus on at the last sample
-  for (std::int64_t tick = 0; tick < ticks; ++tick) {
-    if (rig) {
-      const double t = state.time;
-      // What the touch sensors feel at this step's sample. Every onset and
-      // end is logged, even of a touch that leaves the sum unchanged (a
-      // 0 uN control).
-      const TouchForce now = touch_at(scene.touches, t);
-      for (std::size_t i = 0; i < scene.touches.size(); ++i) {
-        const TouchStimulus& s = scene.touches[i];
-        const bool on = t >= s.time && t < s.time + s.duration;
-        if (on == (active[i] != 0)) continue;
-        active[i] = on;
-        stimuli << t << ',' << i << ",touch," << (on ? "on," : "off,") << s.position << ',' << now.anterior_uN << ','
-                << now.posterior_uN << '\n';
-      }
-      if (now.anterior_uN != touch.anterior_uN || now.posterior_uN != touch.posterior_uN) {
-        touch = now;
-        rig->loop->set_touch(touch.anterior_uN, touch.posterior_uN);
-      }
-      if (rig->rtl && !options.trace_fst.empty()) rig->rtl->set_tracing(t >= options.trace_from && t <= options.trace_to);
-      if (nd.fault_hang_at_step == tick + 1)
-        static_cast<neural::FixedPointBackend&>(*rig->backend).port().arm_hang_fault();
-      try {
-        rig->loop->advance();
-      } catch (const hls::EngineHangError& e) {
-        throw std::runtime_error(scene.source + ": neural step " + std::to_string(tick + 1) + " at t = " + std::to_string(t) +
-                                 " s: " + e.what());
-      }
-      const std::uint32_t cycles = rig->backend->last_step_cycles();
-      summary.cycles_per_step = std::max(summary.cycles_per_step, cycles);
-      summary.engine_cycles += cycles;
-      if (backend != "float") {
-        const double slack = 1e9 * nd.neural_dt - 1e9 * cycles / nd.fpga_clock_hz;
-        summary.deadline_slack_ns = std::min(summary.deadline_slack_ns, slack);
-        if (slack < 0.0) {
-          const std::string what = "neural step " + std::to_string(tick + 1) + " needs " + std::to_string(cycles) +
-                                   " cycles = " + std::to_string(1e9 * cycles / nd.fpga_clock_hz) +
-                                   " ns at the FPGA clock, more than the neural dt of " +
-                                   std::to_string(1e9 * nd.neural_dt) + " ns";
-          if (nd.require_realtime_hardware)
-            throw std::runtime_error(scene.source + ": driver.require_realtime_hardware: " + what);
-          if (!warned_deadline && options.on_warning) options.on_warning(what + " (real-time hardware would miss it)");
-          warned_deadline = true;
-        }
-      }
-      write_neural_row(*rig, t);
-    } else {
-      state.theta = physics::sine_theta(scene.driver, state.time);
-      stepper.step(state);
-    }
-    summary.max_contacts = std::max(summary.max_contacts, static_cast<int>(state.contact_nodes.size()));
-    summary.max_contact_sweeps = std::max(summary.max_contact_sweeps, state.contact_sweeps);
-    if (!state.contact_converged) ++summary.unconverged_contact_steps;
-    linear_iterations += state.linear_iterations;
-    const std::int64_t done = (tick + 1) * per_tick;
-    if (done % scene.run.trajectory_every == 0 || done == steps) {
-      write_trajectory_row(trajectory, state);
-      frames.push_back(midline(model, state));
-      if (options.on_frame) options.on_frame(state.time);
-    }
-  }
-  const auto stop = std::chrono::steady_clock::now();
-  if (stimuli.is_open()) {
-    stimuli.close();
-    if (!stimuli) throw std::runtime_error((staging.path() / "stimuli.csv").string() + ": write failed");
-  }
-  trajectory.close();
-  if (!trajectory) throw std::runtime_error((staging.path() / "trajectory.csv").string() + ": write failed");
-  if (rig) {
-    rig->neurons.close();
-    rig->muscles.close();
-    if (!rig->neurons || !rig->muscles) throw std::runtime_error(staging.path().string() + ": write failed");
-    summary.backend = backend;
-    summary.circuit = rig->circuit.name;
-    summary.neural_steps = ticks;
-    summary.saturations = rig->backend->saturations();
-  }
-  summary.steps = steps;
-  summary.sim_seconds = state.time;
-  summary.wall_seconds = std::chrono::duration<double>(stop - start).count();
-  summary.realtime_factor = summary.wall_seconds > 0 ? summary.sim_seconds / summary.wall_seconds : 0.0;
-  summary.mean_linear_iterations = steps > 0 ? linear_iterations / static_cast<double>(steps) : 0.0;
-  summary.gait = physics::measure_gait(frames, heading);
-  summary.body_length_m = scene.physics.body.length;
-  // Only what the simulation determines: the same scene gives the same bytes.
-  // Wall-clock figures go to the terminal (lockworm run prints them).
-  nlohmann::json j;
-  j["scene"] = scene.source;
-  j["sim_seconds"] = summary.sim_seconds;
-  j["steps"] = summary.steps;
-  j["distance_mm"] = 1e3 * summary.gait.distance_m;
-  j["speed_mm_per_s"] = 1e3 * summary.gait.speed_m_per_s;
-  // Net centroid displacement in any direction: a worm that turns (or swims
-  // off its initial heading) still shows how far it got.
-  j["displacement_mm"] =
-      1e3 * (physics::wire_centroid(frames.back().points) - physics::wire_centroid(frames.front().points)).norm();
-  j["frequency_hz"] = summary.gait.frequency_hz;
-  j["wavelength_body_lengths"] = summary.gait.wavelength_body_lengths;
-  j["wave_direction"] = summary.gait.wave_direction;
-  j["integrator"] = physics::to_string(scene.physics.integrator);
-  j["nodes"] = model.node_count();
-  j["max_contacts"] = summary.max_contacts;
-  j["max_contact_sweeps"] = summary.max_contact_sweeps;
-  j["unconverged_contact_steps"] = summary.unconverged_contact_steps;
-  j["mean_linear_iterations"] = summary.mean_linear_iterations;
-  j["trajectory"] = {{"file", "trajectory.csv"}, {"every_steps", scene.run.trajectory_every},
-                     {"columns", "time_s then x, y, z (m) of every node"}};
-  if (rig) {
-    j["backend"] = summary.backend;
-    j["circuit"] = summary.circuit;
-    j["neural_steps"] = summary.neural_steps;
-    j["neural_dt_s"] = nd.neural_dt;
-    j["rtl_cycles_per_step"] = summary.cycles_per_step;
-    j["fpga_clock_mhz"] = 1e-6 * nd.fpga_clock_hz;
-    j["deadline_slack_ns"] = backend == "float" ? nlohmann::json(nullptr) : nlohmann::json(summary.deadline_slack_ns);
-    j["saturations"] = summary.saturations;
-    j["neuron_count"] = rig->circuit.network.neurons.size();
-    j["ablated"] = scene.neural.ablate;
-    j["neurons"] = {{"file", "neurons.csv"}, {"columns", "time_s (the step's sample time) then V (mV) of every neuron"}};
-    j["muscles"] = {{"file", "muscles.csv"},
-                    {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "
-                                "muscle_gain x theta one neural step later"}};
-  }
-  if (!scene.touches.empty()) {
-    nlohmann::json responses = nlohmann::json::array();
-    for (const TouchStimulus& s : scene.touches) {
-      const auto latency = reversal_latency(frames, s.time);
-      responses.push_back({{"type", "touch"},
-                           {"time_s", s.time},
-                           {"position", s.position},
-                           {"force_uN", s.force_uN},
-                           {"reversal_latency_s", latency ? nlohmann::json(*latency) : nlohmann::json(nullptr)}});
-    }
-    j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses}};
-  }
-  write_wcon(staging.path() / "trajectory.wcon", frames, scene.source);
-  j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
-  std::ofstream(staging.path() / "summary.json") << j.dump(2) << '\n';
-  std::ofstream(staging.path() / "scene.resolved.json") << scene.resolved.dump(2) << '\n';
+  } partial_trace{run_options.trace_fst};
+  SceneRun run(scene, backend, run_options);
+  RunSummary summary = complete(run, out_dir, run_options);
   if (!options.trace_fst.empty()) {
-    rig.reset();  // closes the waveform
     fs::rename(partial_trace.path, options.trace_fst);
     partial_trace.path.clear();
   }
-  if (options.before_commit) options.before_commit(staging.path());
-  staging.commit();
+  return summary;
+}
+
+RunSummary resume_run(const fs::path& checkpoint_file, const fs::path& out_dir, const RunOptions& options) {
+  const nlohmann::json j = read_checkpoint_file(checkpoint_file);
+  const std::string what = checkpoint_file.string();
+  if (!options.backend.empty() || !options.trace_fst.empty())
+    throw SceneError("resume: --backend and --trace are fixed by the checkpoint's run");
+  check_output_dir(out_dir);
+  Scene scene;
+  try {
+    scene = parse_scene(j.at("scene"), j.at("scene_source").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError(what + ": " + e.what());
+  }
+  RunOptions run_options = options;
+  if (scene.neural.enabled) run_options.backend = j.at("backend").get<std::string>();
+  if (run_options.checkpoint_every == 0.0) run_options.checkpoint_every = j.value("checkpoint_every_s", 0.0);
+  const std::string backend = run_backend(scene, run_options);
+  SceneRun run(scene, backend, run_options);
+  try {
+    run.restore(j, what);
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError(what + ": damaged checkpoint: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError(what + ": " + e.what());
+  }
+  RunSummary summary = complete(run, out_dir, run_options);
+  // A checkpoint kept elsewhere than beside DIR is the user's to remove.
   return summary;
 }
 

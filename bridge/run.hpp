@@ -1,5 +1,6 @@
-// The run loop of a scene and its output files. For now the driver is the
-// seed's neuron-free sine driver; neural backends plug in here later.
+// The run loop of a scene and its output files: the sine driver or a
+// circuit on a neural backend in closed loop with the body, checkpoints,
+// and resuming from one.
 #pragma once
 
 #include <filesystem>
@@ -45,6 +46,11 @@ struct RunOptions {
   // before it is renamed to DIR (the browser report is written here), so a
   // failure in it leaves no DIR behind either.
   std::function<void(const std::filesystem::path&)> before_commit;
+  // Simulated seconds between checkpoints (0: none). Each one replaces
+  // checkpoint_path(DIR) atomically; a completed run removes it.
+  double checkpoint_every = 0.0;
+  // Called after each checkpoint is written (the tests stop a run here).
+  std::function<void(const std::filesystem::path&)> on_checkpoint;
 };
 
 // Runs the scene and writes DIR/summary.json, DIR/trajectory.csv and
@@ -53,5 +59,13 @@ struct RunOptions {
 // no half-written DIR. DIR may already exist only if empty or a previous
 // lockworm output (it has a summary.json).
 RunSummary run_scene(const Scene& scene, const std::filesystem::path& out_dir, const RunOptions& options = {});
+
+// Continues the run a checkpoint holds to its end and writes its outputs to
+// out_dir, byte-identical to those of the uninterrupted run. The scene, the
+// backend and the checkpoint interval come from the checkpoint (options may
+// change the interval; backend and trace must be empty). A bad checkpoint
+// is a CheckpointError (bridge/checkpoint.hpp) naming the file.
+RunSummary resume_run(const std::filesystem::path& checkpoint, const std::filesystem::path& out_dir,
+                      const RunOptions& options = {});
 
 }  // namespace lockworm::bridge

@@ -1,6 +1,8 @@
 // lockworm: the command-line program.
 //   lockworm run SCENE.json --out DIR [--quiet] [--backend rtl|hls|float]
 //                [--trace FILE.fst [--trace-window T0:T1]]
+//                [--checkpoint-every T]
+//   lockworm resume DIR.checkpoint [--out DIR] [--quiet] [--checkpoint-every T]
 //   lockworm check SCENE.json [--explain]
 //   lockworm report DIR        (rebuilds DIR/report.html from the run's files)
 #include <CLI/CLI.hpp>
@@ -45,6 +47,20 @@ class Progress {
   int last_ = -1;
 };
 
+void print_result(const lockworm::bridge::RunSummary& s, const std::string& out_dir) {
+  std::cout << "simulated " << s.sim_seconds << " s in " << s.wall_seconds << " s (real-time factor "
+            << s.realtime_factor << "): distance " << 1e3 * s.gait.distance_m << " mm, speed "
+            << 1e3 * s.gait.speed_m_per_s << " mm/s, frequency " << s.gait.frequency_hz << " Hz, wavelength "
+            << s.gait.wavelength_body_lengths << " body lengths\n"
+            << "results: " << out_dir << "/summary.json, " << out_dir << "/trajectory.csv, " << out_dir
+            << "/report.html\n";
+  if (s.backend == "rtl")  // as ibex's Verilator harness does
+    std::cout << "rtl: " << s.engine_cycles << " engine cycles simulated (" << s.cycles_per_step
+              << " per neural step) in " << s.wall_seconds << " s wall time with the physics: "
+              << (s.wall_seconds > 0 ? static_cast<double>(s.engine_cycles) / s.wall_seconds : 0.0)
+              << " cycles/s overall; worst deadline slack " << s.deadline_slack_ns << " ns\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -65,6 +81,20 @@ int main(int argc, char** argv) {
   run->add_option("--trace", trace, "FST waveform of the RTL engine (rtl backend; open with GTKWave)");
   std::string window;
   run->add_option("--trace-window", window, "Simulated-time window of the waveform, T0:T1 in seconds")->needs("--trace");
+  double checkpoint_every = 0.0;
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "Write the whole run state to DIR.checkpoint every T simulated seconds (resume with lockworm resume)")
+      ->check(CLI::PositiveNumber);
+
+  std::string checkpoint_file;
+  CLI::App* resume = app.add_subcommand("resume", "Continue a run from its checkpoint to the same result");
+  resume->add_option("checkpoint", checkpoint_file, "DIR.checkpoint, written by lockworm run --checkpoint-every")
+      ->required()
+      ->check(CLI::ExistingFile);
+  resume->add_option("--out", out_dir, "Output folder (default: the checkpoint's name without .checkpoint)");
+  resume->add_flag("-q,--quiet", quiet, "No progress display");
+  resume->add_option("--checkpoint-every", checkpoint_every, "Checkpoint interval from here on (default: as before)")
+      ->check(CLI::PositiveNumber);
 
   std::string check_file;
   CLI::App* check = app.add_subcommand("check", "Validate a scene file without running it");
@@ -93,9 +123,27 @@ int main(int argc, char** argv) {
       std::cout << "report: " << (std::filesystem::path(report_dir) / "report.html").string() << '\n';
       return 0;
     }
+    lockworm::bridge::RunOptions options;
+    options.checkpoint_every = checkpoint_every;
+    options.on_warning = [](const std::string& w) { std::cerr << "lockworm: warning: " << w << '\n'; };
+    // The browser report, written with the other outputs before DIR appears.
+    options.before_commit = [](const std::filesystem::path& staging) {
+      lockworm::report::write_report(staging, staging / "report.html");
+    };
+    if (*resume) {
+      if (out_dir.empty()) {
+        const std::string suffix = ".checkpoint";
+        if (!checkpoint_file.ends_with(suffix))
+          throw lockworm::bridge::SceneError("resume: " + checkpoint_file +
+                                             " does not end in .checkpoint; name the output folder with --out");
+        out_dir = checkpoint_file.substr(0, checkpoint_file.size() - suffix.size());
+      }
+      const auto s = lockworm::bridge::resume_run(checkpoint_file, out_dir, options);
+      if (!quiet) print_result(s, out_dir);
+      return 0;
+    }
     const auto scene = lockworm::bridge::load_scene(scene_file);
     Progress progress(scene.run.duration, !quiet);
-    lockworm::bridge::RunOptions options;
     options.on_frame = [&](double t) { progress(t); };
     options.backend = backend;
     options.trace_fst = trace;
@@ -113,24 +161,8 @@ int main(int argc, char** argv) {
     }
     if (!trace.empty() && !trace.ends_with(".fst"))
       throw lockworm::bridge::SceneError("--trace: '" + trace + "' must name a .fst file");
-    options.on_warning = [](const std::string& w) { std::cerr << "lockworm: warning: " << w << '\n'; };
-    // The browser report, written with the other outputs before DIR appears.
-    options.before_commit = [](const std::filesystem::path& staging) {
-      lockworm::report::write_report(staging, staging / "report.html");
-    };
     const auto s = lockworm::bridge::run_scene(scene, out_dir, options);
-    if (!quiet)
-      std::cout << "simulated " << s.sim_seconds << " s in " << s.wall_seconds << " s (real-time factor "
-                << s.realtime_factor << "): distance " << 1e3 * s.gait.distance_m << " mm, speed "
-                << 1e3 * s.gait.speed_m_per_s << " mm/s, frequency " << s.gait.frequency_hz << " Hz, wavelength "
-                << s.gait.wavelength_body_lengths << " body lengths\n"
-                << "results: " << out_dir << "/summary.json, " << out_dir << "/trajectory.csv, " << out_dir
-                << "/report.html\n";
-    if (!quiet && s.backend == "rtl")  // as ibex's Verilator harness does
-      std::cout << "rtl: " << s.engine_cycles << " engine cycles simulated (" << s.cycles_per_step
-                << " per neural step) in " << s.wall_seconds << " s wall time with the physics: "
-                << (s.wall_seconds > 0 ? static_cast<double>(s.engine_cycles) / s.wall_seconds : 0.0)
-                << " cycles/s overall; worst deadline slack " << s.deadline_slack_ns << " ns\n";
+    if (!quiet) print_result(s, out_dir);
     return 0;
   } catch (const lockworm::bridge::SceneError& e) {
     std::cerr << "lockworm: error: " << e.what() << '\n';

@@ -110,7 +110,6 @@ struct Stepper::Workspace {
   // stiffness and damping terms. An incomplete Cholesky preconditioner brings
   // that to tens.
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
-  VecX dv_guess;
   VecX kv, rhs, dv;
   ContactProblem contact;
   ContactOperatorWork contact_work;
@@ -186,9 +185,9 @@ void Stepper::step(State& s) {
       w.cg.setTolerance(p.cg_tolerance);
       w.cg.setMaxIterations(p.cg_max_iterations);
       w.cg.compute(w.matrix);
-      if (w.dv_guess.size() != dofs) w.dv_guess = VecX::Zero(dofs);
-      dv = w.cg.solveWithGuess(w.rhs, w.dv_guess);
-      w.dv_guess = dv;
+      if (s.free_motion_guess.size() != dofs) s.free_motion_guess = VecX::Zero(dofs);
+      dv = w.cg.solveWithGuess(w.rhs, s.free_motion_guess);
+      s.free_motion_guess = dv;
       s.linear_iterations = static_cast<int>(w.cg.iterations());
     }
   }

@@ -26,6 +26,10 @@ struct State {
   // (n, t1, t2): the warm start of the next contact solve.
   std::vector<int> contact_nodes;
   VecX contact_impulse;
+  // The last free-motion velocity change: CG's starting guess for the next
+  // step. Kept in the state, not the stepper, so that a state restored from
+  // a checkpoint continues exactly as the uninterrupted run.
+  VecX free_motion_guess;
 
   // Diagnostics of the last step.
   int linear_iterations = 0;  // CG iterations of the free motion (0 for direct solves)

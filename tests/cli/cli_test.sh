@@ -92,5 +92,31 @@ expect_error neural-deadline.json "driver.require_realtime_hardware"
 check "a missed deadline is a warning by default" "[ $? -eq 0 ] && grep -qF 'warning: neural step 1 needs' '$work/stderr'"
 check "the summary reports the negative slack" "grep -q '\"deadline_slack_ns\": -' '$work/n-slow/summary.json'"
 
+# Checkpoint and resume. The run is killed (SIGKILL, no clean-up) once its
+# first checkpoint exists; it leaves that checkpoint and nothing else, and
+# the resumed run ends byte-identical to one never interrupted.
+"$bin" run "$data/neural-checkpoint.json" --out "$work/cp-straight" -q
+"$bin" run "$data/neural-checkpoint.json" --out "$work/cp" -q --checkpoint-every 0.05 &
+pid=$!
+for _ in $(seq 600); do [ -e "$work/cp.checkpoint" ] && break; sleep 0.05; done
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+check "a killed run leaves its checkpoint" "[ -s '$work/cp.checkpoint' ]"
+check "a killed run leaves no output and no partial file" \
+  "[ ! -e '$work/cp' ] && [ ! -e '$work/cp.partial' ] && [ ! -e '$work/cp.checkpoint.partial' ]"
+"$bin" resume "$work/cp.checkpoint" -q
+check "resume completes the run" "[ \$? -eq 0 ] && [ -s '$work/cp/summary.json' ]"
+check "the resumed run is byte-identical to the uninterrupted one" "diff -r '$work/cp-straight' '$work/cp' >/dev/null"
+check "a completed run removes its checkpoint" "[ ! -e '$work/cp.checkpoint' ]"
+echo "not a checkpoint" > "$work/junk.checkpoint"
+"$bin" resume "$work/junk.checkpoint" -q 2>"$work/stderr"
+check "a bad checkpoint is refused, naming the file" \
+  "[ \$? -eq 2 ] && grep -qF 'junk.checkpoint: not a lockworm checkpoint' '$work/stderr' && [ ! -e '$work/junk' ]"
+cp "$work/junk.checkpoint" "$work/junk.bin"
+"$bin" resume "$work/junk.bin" -q 2>"$work/stderr"
+check "resume without --out needs a .checkpoint name" "[ \$? -eq 2 ] && grep -qF -- '--out' '$work/stderr'"
+"$bin" run "$data/neural-short.json" --out "$work/cp-tr" --backend rtl -q --trace "$work/z.fst" --checkpoint-every 0.01 2>"$work/stderr"
+check "--trace with --checkpoint-every is refused" "[ \$? -eq 2 ] && grep -qF 'cannot be resumed' '$work/stderr'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
