@@ -7,7 +7,7 @@ target_link_libraries(lockworm_bridge PUBLIC lockworm_physics nlohmann_json::nlo
 # Networks in physical units, the connectome tables, and their compilation
 # into the engine's fixed-point image.
 add_library(lockworm_neural STATIC network.cpp csv.cpp connectome.cpp neural_backend.cpp float_backend.cpp
-            circuits.cpp closed_loop.cpp)
+            circuits.cpp environment.cpp closed_loop.cpp)
 target_include_directories(lockworm_neural PUBLIC ${PROJECT_SOURCE_DIR})
 # physics: the 95 muscle names the neuromuscular table is checked against.
 target_link_libraries(lockworm_neural PUBLIC lockworm_hls lockworm_physics PRIVATE lockworm_warnings)

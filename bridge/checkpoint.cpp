@@ -72,8 +72,12 @@ nlohmann::json to_json(const neural::LoopSnapshot& l) {
   return {{"applied", vec(l.applied)},
           {"next", vec(l.next)},
           {"steps", l.steps},
-          {"touch_anterior_uN", l.touch_anterior_uN},
-          {"touch_posterior_uN", l.touch_posterior_uN},
+          {"mechanical",
+           {l.mechanical.gentle_anterior_uN, l.mechanical.gentle_posterior_uN, l.mechanical.harsh_anterior_uN,
+            l.mechanical.harsh_posterior_uN}},
+          {"attractant_adapted_mM", l.attractant_adapted_mM},
+          {"temperature_adapted_C", l.temperature_adapted_C},
+          {"adapted", l.adapted},
           {"impulses", impulses}};
 }
 
@@ -82,8 +86,11 @@ neural::LoopSnapshot loop_from_json(const nlohmann::json& j) {
   l.applied = vec_from(j.at("applied"));
   l.next = vec_from(j.at("next"));
   l.steps = j.at("steps").get<std::int64_t>();
-  l.touch_anterior_uN = j.at("touch_anterior_uN").get<double>();
-  l.touch_posterior_uN = j.at("touch_posterior_uN").get<double>();
+  const nlohmann::json& m = j.at("mechanical");
+  l.mechanical = {m.at(0).get<double>(), m.at(1).get<double>(), m.at(2).get<double>(), m.at(3).get<double>()};
+  l.attractant_adapted_mM = j.at("attractant_adapted_mM").get<double>();
+  l.temperature_adapted_C = j.at("temperature_adapted_C").get<double>();
+  l.adapted = j.at("adapted").get<bool>();
   for (const nlohmann::json& p : j.at("impulses")) l.impulses.emplace_back(p.at(0).get<int>(), p.at(1).get<double>());
   return l;
 }

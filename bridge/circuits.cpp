@@ -38,6 +38,20 @@ int muscle(const char* quadrant, int number) {
 
 }  // namespace
 
+const char* to_string(Sense sense) {
+  switch (sense) {
+    case Sense::gentle_touch_anterior: return "gentle touch, anterior";
+    case Sense::gentle_touch_posterior: return "gentle touch, posterior";
+    case Sense::harsh_touch_anterior: return "harsh touch, anterior";
+    case Sense::harsh_touch_posterior: return "harsh touch, posterior";
+    case Sense::attractant_rise: return "attractant rising";
+    case Sense::attractant_fall: return "attractant falling";
+    case Sense::repellent: return "repellent";
+    case Sense::warmth: return "warmth";
+  }
+  return "?";
+}
+
 Circuit motor_circuit(const MotorCircuitOptions& options) {
   if (options.units < 2 || options.units > 24)
     throw NetworkError("motor circuit: units = " + std::to_string(options.units) + "; allowed 2 .. 24");
@@ -95,20 +109,25 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
     net.chemical.push_back({osc_d, ventral, SynapseClass::inhibitory, kDrive});
   };
 
-  // Touch receptors and their route to the command interneurons.
-  const int alm = add(net, "ALM", NeuronModel::graded);
-  const int avm = add(net, "AVM", NeuronModel::graded);
-  const int plm = add(net, "PLM", NeuronModel::graded);
-  // At -45 mV their output is ~0.1 %: an untouched worm's commands are unchanged.
-  for (int t : {alm, avm, plm}) net.neurons[static_cast<std::size_t>(t)].rest_mV = -45.0;
-  for (int t : {alm, avm}) {
-    c.touch.push_back({t, TouchRegion::anterior});
-    net.chemical.push_back({t, ava, SynapseClass::excitatory, 1.0});
-    net.chemical.push_back({t, avb, SynapseClass::inhibitory, 1.0});
-  }
-  c.touch.push_back({plm, TouchRegion::posterior});
-  net.chemical.push_back({plm, avb, SynapseClass::excitatory, 1.0});
-  net.chemical.push_back({plm, ava, SynapseClass::inhibitory, 1.0});
+  // Sensory neurons and their route to the command interneurons. At -45 mV
+  // their output is ~0.1 %: an unstimulated worm's commands are unchanged.
+  const auto sensor = [&](const char* name, Sense sense, int excites, int inhibits, double nS) {
+    const int n = add(net, name, NeuronModel::graded);
+    net.neurons[static_cast<std::size_t>(n)].rest_mV = -45.0;
+    c.sensors.push_back({n, sense});
+    net.chemical.push_back({n, excites, SynapseClass::excitatory, nS});
+    if (inhibits >= 0) net.chemical.push_back({n, inhibits, SynapseClass::inhibitory, nS});
+  };
+  sensor("ALM", Sense::gentle_touch_anterior, ava, avb, 2.0);  // the ALML/R pair
+  sensor("AVM", Sense::gentle_touch_anterior, ava, avb, 1.0);
+  sensor("PLM", Sense::gentle_touch_posterior, avb, ava, 2.0);  // the PLML/R pair
+  sensor("PVM", Sense::gentle_touch_posterior, avb, ava, 0.25);
+  sensor("FLP", Sense::harsh_touch_anterior, ava, avb, 2.0);  // the FLPL/R pair
+  sensor("PVD", Sense::harsh_touch_posterior, avb, ava, 2.0);  // the PVDL/R pair
+  sensor("ASEL", Sense::attractant_rise, avb, -1, 1.0);
+  sensor("ASER", Sense::attractant_fall, ava, avb, 1.0);
+  sensor("ASH", Sense::repellent, ava, avb, 1.0);
+  sensor("AFD", Sense::warmth, ava, avb, 1.0);
 
   const int units = options.units;
   const double field = options.field_body_lengths;
@@ -201,8 +220,19 @@ Circuit connectome_circuit(const std::filesystem::path& dir) {
     if (db || vb) c.proprioceptors.push_back({id, db, std::max(0.0, at - field), at});
     else c.proprioceptors.push_back({id, da, at, std::min(1.0, at + field)});
   }
-  for (const char* name : {"ALML", "ALMR", "AVM"}) c.touch.push_back({net.find(name), TouchRegion::anterior});
-  for (const char* name : {"PLML", "PLMR"}) c.touch.push_back({net.find(name), TouchRegion::posterior});
+  const std::pair<const char*, Sense> senses[] = {
+      {"ALML", Sense::gentle_touch_anterior},  {"ALMR", Sense::gentle_touch_anterior},
+      {"AVM", Sense::gentle_touch_anterior},   {"PLML", Sense::gentle_touch_posterior},
+      {"PLMR", Sense::gentle_touch_posterior}, {"PVM", Sense::gentle_touch_posterior},
+      {"FLPL", Sense::harsh_touch_anterior},   {"FLPR", Sense::harsh_touch_anterior},
+      {"PVDL", Sense::harsh_touch_posterior},  {"PVDR", Sense::harsh_touch_posterior},
+      {"ASEL", Sense::attractant_rise},        {"AWAL", Sense::attractant_rise},
+      {"AWAR", Sense::attractant_rise},        {"ASER", Sense::attractant_fall},
+      {"AWCL", Sense::attractant_fall},        {"AWCR", Sense::attractant_fall},
+      {"ASHL", Sense::repellent},              {"ASHR", Sense::repellent},
+      {"AFDL", Sense::warmth},                 {"AFDR", Sense::warmth}};
+  for (const auto& [name, sense] : senses)
+    if (const int n = net.find(name); n >= 0) c.sensors.push_back({n, sense});
   c.forward_command = {net.find("AVBL"), net.find("AVBR")};
   c.backward_command = {net.find("AVAL"), net.find("AVAR")};
   return c;
@@ -253,8 +283,8 @@ std::vector<std::string> ablate(Circuit& c, const std::vector<std::string>& name
   for (NeuromuscularJunction& m : net.muscle) m.neuron = to(m.neuron);
   std::erase_if(c.proprioceptors, [&](const Proprioceptor& p) { return !alive(p.neuron); });
   for (Proprioceptor& p : c.proprioceptors) p.neuron = to(p.neuron);
-  std::erase_if(c.touch, [&](const TouchSensor& t) { return !alive(t.neuron); });
-  for (TouchSensor& t : c.touch) t.neuron = to(t.neuron);
+  std::erase_if(c.sensors, [&](const SensoryNeuron& t) { return !alive(t.neuron); });
+  for (SensoryNeuron& t : c.sensors) t.neuron = to(t.neuron);
   for (std::vector<int>* command : {&c.forward_command, &c.backward_command}) {
     std::erase_if(*command, [&](int id) { return !alive(id); });
     for (int& id : *command) id = to(id);

@@ -19,14 +19,27 @@
 //    Gentle touch: ALM/AVM (anterior) excite AVA and inhibit AVB, PLM
 //    (posterior) the reverse (Chalfie et al. 1985's touch circuit, without
 //    its AVD/PVC relays), so a touch to the head reverses a forward crawl.
+//    PVM senses the posterior too but barely drives the response (Chalfie &
+//    Sulston 1981), so a tap, felt by all of them, reverses the worm as in
+//    Rankin's tap assays. Harsh touch: FLP (head) towards AVA, PVD
+//    (posterior) towards AVB (Way & Chalfie 1989; Chatzigeorgiou & Schafer
+//    2011). Chemosensation, one synapse from sensor to command where the
+//    worm has two or three: ASEL (ON) towards AVB as through AIY, ASER (OFF)
+//    towards AVA as through AIB, the pirouette strategy of Pierce-Shimomura
+//    et al. 1999 and the ON/OFF pair of Suzuki et al. 2008; ASH (repellent)
+//    towards AVA (Hilliard et al. 2005). Temperature: AFD towards AVA when
+//    the nose moves away from the preferred temperature (warming above it,
+//    cooling below it: Mori & Ohshima 1995's thermotaxis, with AFD's
+//    adapting response to temperature change, Clark et al. 2006).
 //    A BBC-style loop, where each unit senses its own side's stretch
 //    posterior to it, chatters at ~25 Hz on this body, which answers a
 //    muscle command within ~10 ms; it needs the slow, drag-dominated body
 //    of their model to oscillate at worm frequencies.
 //  - connectome: the full somatic nervous system (bridge/connectome.hpp),
 //    its DB/VB/DA/VA neurons bistable and proprioceptive by the same rule,
-//    touch on ALM/AVM/PLM. It has no oscillator added: whatever rhythm it
-//    shows is its own.
+//    the senses on the table's own neurons (ALM/AVM, PLM/PVM, FLP, PVD,
+//    ASEL, ASER, ASH, AFD; AWA with ASEL, AWC with ASER). It has no
+//    oscillator added: whatever rhythm it shows is its own.
 #pragma once
 
 #include <filesystem>
@@ -44,17 +57,31 @@ struct Proprioceptor {
   double to = 0.0;
 };
 
-enum class TouchRegion { anterior, posterior };
-struct TouchSensor {
+// What a sensory neuron responds to. The encoder turns each into drive
+// (bridge/closed_loop.hpp, docs/bridge.md).
+enum class Sense {
+  gentle_touch_anterior,   // ALM, AVM: gentle touch (and tap) on the anterior half
+  gentle_touch_posterior,  // PLM, PVM: on the posterior half
+  harsh_touch_anterior,    // FLP: harsh touch to the head and anterior body
+  harsh_touch_posterior,   // PVD: harsh touch to the posterior body
+  attractant_rise,         // ASEL (ON cell): attractant at the nose rising above its adapted level
+  attractant_fall,         // ASER (OFF cell): falling below it
+  repellent,               // ASH: repellent at the nose
+  warmth,                  // AFD: the nose warming while above the preferred temperature (or cooling below it)
+};
+inline constexpr int kSenseCount = 8;
+const char* to_string(Sense sense);
+
+struct SensoryNeuron {
   int neuron = 0;
-  TouchRegion region = TouchRegion::anterior;
+  Sense sense = Sense::gentle_touch_anterior;
 };
 
 struct Circuit {
   std::string name;
   Network network;
   std::vector<Proprioceptor> proprioceptors;
-  std::vector<TouchSensor> touch;
+  std::vector<SensoryNeuron> sensors;
   std::vector<int> forward_command;   // AVB
   std::vector<int> backward_command;  // AVA
 };

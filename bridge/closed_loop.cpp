@@ -46,8 +46,21 @@ void SensoryEncoder::segment_strain(const physics::State& state, std::vector<dou
   }
 }
 
-void SensoryEncoder::encode(const physics::State& state, double touch_anterior_uN, double touch_posterior_uN,
-                            std::vector<double>& drive) const {
+double SensoryEncoder::gain(Sense sense) const {
+  switch (sense) {
+    case Sense::gentle_touch_anterior:
+    case Sense::gentle_touch_posterior: return params_.touch_gain_mV_per_uN;
+    case Sense::harsh_touch_anterior:
+    case Sense::harsh_touch_posterior: return params_.harsh_touch_gain_mV_per_uN;
+    case Sense::attractant_rise:
+    case Sense::attractant_fall: return params_.attractant_gain_mV_per_mM;
+    case Sense::repellent: return params_.repellent_gain_mV_per_mM;
+    case Sense::warmth: return params_.warmth_gain_mV_per_K;
+  }
+  return 0.0;
+}
+
+void SensoryEncoder::encode(const physics::State& state, const SenseLevels& senses, std::vector<double>& drive) const {
   drive.assign(circuit_.network.neurons.size(), 0.0);
   std::vector<double> dorsal, ventral;
   segment_strain(state, dorsal, ventral);
@@ -61,9 +74,8 @@ void SensoryEncoder::encode(const physics::State& state, double touch_anterior_u
     for (int s : fields_[i]) sum += 0.5 * (own[static_cast<std::size_t>(s)] - other[static_cast<std::size_t>(s)]);
     drive[static_cast<std::size_t>(p.neuron)] += params_.stretch_gain_mV * sum / static_cast<double>(fields_[i].size());
   }
-  for (const TouchSensor& t : circuit_.touch)
-    drive[static_cast<std::size_t>(t.neuron)] +=
-        params_.touch_gain_mV_per_uN * (t.region == TouchRegion::anterior ? touch_anterior_uN : touch_posterior_uN);
+  for (const SensoryNeuron& t : circuit_.sensors)
+    drive[static_cast<std::size_t>(t.neuron)] += gain(t.sense) * level(senses, t.sense);
   const std::vector<int>& command = params_.command > 0   ? circuit_.forward_command
                                     : params_.command < 0 ? circuit_.backward_command
                                                           : std::vector<int>{};
@@ -71,8 +83,15 @@ void SensoryEncoder::encode(const physics::State& state, double touch_anterior_u
 }
 
 ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physics::Stepper& stepper,
-                       NeuralBackend& backend, const SensoryEncoder& encoder, const LoopSettings& settings)
-    : model_(model), state_(state), stepper_(stepper), backend_(backend), encoder_(encoder), settings_(settings) {
+                       NeuralBackend& backend, const SensoryEncoder& encoder, const LoopSettings& settings,
+                       const Environment* environment)
+    : model_(model),
+      state_(state),
+      stepper_(stepper),
+      backend_(backend),
+      encoder_(encoder),
+      settings_(settings),
+      environment_(environment) {
   applied_ = physics::VecX::Zero(physics::kMuscleCount);
   next_ = physics::VecX::Zero(physics::kMuscleCount);
 }
@@ -85,15 +104,52 @@ void ClosedLoop::restore(const LoopSnapshot& s) {
   applied_ = s.applied;
   next_ = s.next;
   steps_ = s.steps;
-  touch_anterior_uN_ = s.touch_anterior_uN;
-  touch_posterior_uN_ = s.touch_posterior_uN;
+  mechanical_ = s.mechanical;
+  attractant_adapted_mM_ = s.attractant_adapted_mM;
+  temperature_adapted_C_ = s.temperature_adapted_C;
+  adapted_ = s.adapted;
   impulses_ = s.impulses;
 }
 
 void ClosedLoop::add_impulse(int neuron, double mV) { impulses_.emplace_back(neuron, mV); }
 
+void ClosedLoop::sample_senses() {
+  senses_.fill(0.0);
+  level(senses_, Sense::gentle_touch_anterior) = mechanical_.gentle_anterior_uN;
+  level(senses_, Sense::gentle_touch_posterior) = mechanical_.gentle_posterior_uN;
+  level(senses_, Sense::harsh_touch_anterior) = mechanical_.harsh_anterior_uN;
+  level(senses_, Sense::harsh_touch_posterior) = mechanical_.harsh_posterior_uN;
+  if (!environment_) return;
+  const physics::Vec3 nose = physics::ring_centres(model_, state_.x).front();
+  const Eigen::Vector2d at(nose.x(), nose.y());
+  const double c = environment_->has_attractant() ? environment_->attractant_mM(at) : 0.0;
+  const double temperature = environment_->thermal ? environment_->thermal->temperature_C(at) : 0.0;
+  if (!adapted_) {  // no step change at the first sample
+    attractant_adapted_mM_ = c;
+    temperature_adapted_C_ = temperature;
+    adapted_ = true;
+  }
+  // ASE and AFD adapt: each reports the change from a level that follows
+  // the stimulus with a lag, i.e. its rate of change over about tau, the
+  // temporal comparison behind the pirouette strategy and thermotaxis.
+  level(senses_, Sense::attractant_rise) = c - attractant_adapted_mM_;
+  level(senses_, Sense::attractant_fall) = attractant_adapted_mM_ - c;
+  if (environment_->has_repellent()) level(senses_, Sense::repellent) = environment_->repellent_mM(at);
+  if (environment_->thermal) {
+    // Away from the preferred temperature is positive: warming above it,
+    // cooling below it.
+    const double away = temperature >= environment_->thermal->preferred_C ? 1.0 : -1.0;
+    level(senses_, Sense::warmth) = away * (temperature - temperature_adapted_C_);
+  }
+  const double dt = settings_.physics_steps_per_neural_step * model_.params().dt;
+  const double k = std::min(1.0, dt / encoder_.params().adaptation_tau_s);
+  attractant_adapted_mM_ += k * (c - attractant_adapted_mM_);
+  temperature_adapted_C_ += k * (temperature - temperature_adapted_C_);
+}
+
 void ClosedLoop::advance() {
-  encoder_.encode(state_, touch_anterior_uN_, touch_posterior_uN_, drive_);
+  sample_senses();
+  encoder_.encode(state_, senses_, drive_);
   for (const auto& [n, mV] : impulses_) drive_[static_cast<std::size_t>(n)] += mV;
   impulses_.clear();
   for (int i = 0; i < backend_.neuron_count(); ++i) backend_.set_drive(i, drive_[static_cast<std::size_t>(i)]);

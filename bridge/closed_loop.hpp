@@ -8,7 +8,10 @@
 #include <cstdint>
 #include <vector>
 
+#include <array>
+
 #include "bridge/circuits.hpp"
+#include "bridge/environment.hpp"
 #include "bridge/neural_backend.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
@@ -18,20 +21,34 @@ namespace lockworm::neural {
 struct SensoryParams {
   double stretch_gain_mV = 110.0;  // drive per unit of differential strain (sensed side - other side) / 2
   double command_mV = 60.0;        // drive of the command interneurons (AVB forward, AVA backward)
-  double touch_gain_mV_per_uN = 20.0;
+  double touch_gain_mV_per_uN = 20.0;       // gentle touch and tap
+  double harsh_touch_gain_mV_per_uN = 1.0;  // harsh touch is ~100 uN (a wire pick), gentle ~1 uN (a hair)
+  double attractant_gain_mV_per_mM = 200.0;  // on the change from the adapted level
+  double repellent_gain_mV_per_mM = 100.0;
+  double warmth_gain_mV_per_K = 200.0;  // on the change from the adapted temperature
+  // ASE's and AFD's adapted levels follow the concentration and the
+  // temperature with this lag, so they signal the change over about tau.
+  double adaptation_tau_s = 1.0;
   int command = 1;                 // +1 forward (AVB), -1 backward (AVA), 0 none
 };
 
-// Body state -> drive per neuron (mV, as I/gL).
+// The magnitude each sense receives at one neural step, in its own unit
+// (uN for touch, mM for chemicals, K for warmth), indexed by Sense.
+using SenseLevels = std::array<double, kSenseCount>;
+inline double& level(SenseLevels& l, Sense s) { return l[static_cast<std::size_t>(s)]; }
+inline double level(const SenseLevels& l, Sense s) { return l[static_cast<std::size_t>(s)]; }
+
+// Body state and sense levels -> drive per neuron (mV, as I/gL).
 class SensoryEncoder {
  public:
   SensoryEncoder(const physics::Model& model, const Circuit& circuit, const SensoryParams& params);
   // Mean strain (l / l0 - 1) of the dorsal and ventral muscle springs of
   // each segment, head first.
   void segment_strain(const physics::State& state, std::vector<double>& dorsal, std::vector<double>& ventral) const;
-  // touch_uN: external touch force on the anterior and posterior body (uN).
-  void encode(const physics::State& state, double touch_anterior_uN, double touch_posterior_uN,
-              std::vector<double>& drive) const;
+  void encode(const physics::State& state, const SenseLevels& senses, std::vector<double>& drive) const;
+  // mV per unit of each sense's level.
+  double gain(Sense sense) const;
+  const SensoryParams& params() const { return params_; }
 
  private:
   const physics::Model& model_;
@@ -52,30 +69,32 @@ struct LoopSnapshot {
   physics::VecX applied;  // theta of the interval just run
   physics::VecX next;     // theta of the coming interval (the one-step delay)
   int64_t steps = 0;
-  double touch_anterior_uN = 0.0;
-  double touch_posterior_uN = 0.0;
+  Mechanical mechanical;
+  double attractant_adapted_mM = 0.0;  // ASE's adapted level
+  double temperature_adapted_C = 0.0;  // AFD's
+  bool adapted = false;                // set at the first sample
   std::vector<std::pair<int, double>> impulses;  // pending one-step drives
 };
 
 class ClosedLoop {
  public:
+  // environment: what the nose samples (nullptr: nothing).
   ClosedLoop(const physics::Model& model, physics::State& state, physics::Stepper& stepper, NeuralBackend& backend,
-             const SensoryEncoder& encoder, const LoopSettings& settings);
+             const SensoryEncoder& encoder, const LoopSettings& settings, const Environment* environment = nullptr);
 
   // Extra drive added to one neuron's encoded input at the next neural step
   // only (stimuli, and the latency tests).
   void add_impulse(int neuron, double mV);
-  // External touch force on the anterior and posterior body (uN), sensed
-  // from the next neural step on until changed.
-  void set_touch(double anterior_uN, double posterior_uN) {
-    touch_anterior_uN_ = anterior_uN;
-    touch_posterior_uN_ = posterior_uN;
-  }
+  // External mechanical stimuli, sensed from the next neural step on until
+  // changed.
+  void set_mechanical(const Mechanical& m) { mechanical_ = m; }
+  // The levels of the last neural step (what each sense received).
+  const SenseLevels& senses() const { return senses_; }
   // One neural step and the physics steps of its interval.
   void advance();
 
   LoopSnapshot snapshot() const {
-    return {applied_, next_, steps_, touch_anterior_uN_, touch_posterior_uN_, impulses_};
+    return {applied_, next_, steps_, mechanical_, attractant_adapted_mM_, temperature_adapted_C_, adapted_, impulses_};
   }
   // Throws std::invalid_argument when theta has the wrong size.
   void restore(const LoopSnapshot& snapshot);
@@ -85,6 +104,7 @@ class ClosedLoop {
   const std::vector<double>& drive() const { return drive_; }
 
  private:
+  void sample_senses();
   const physics::Model& model_;
   physics::State& state_;
   physics::Stepper& stepper_;
@@ -96,8 +116,12 @@ class ClosedLoop {
   physics::VecX applied_;
   physics::VecX next_;
   int64_t steps_ = 0;
-  double touch_anterior_uN_ = 0.0;
-  double touch_posterior_uN_ = 0.0;
+  const Environment* environment_ = nullptr;
+  Mechanical mechanical_;
+  double attractant_adapted_mM_ = 0.0;
+  double temperature_adapted_C_ = 0.0;
+  bool adapted_ = false;
+  SenseLevels senses_{};
 };
 
 }  // namespace lockworm::neural

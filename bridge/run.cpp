@@ -91,8 +91,7 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
                                     physics::State& state, physics::Stepper& stepper, const std::string& backend) {
   const NeuralDriver& nd = scene.neural;
   auto rig = std::make_unique<NeuralRig>();
-  rig->circuit = scene_circuit(scene);
-  if (scene.touches.empty()) rig->circuit.touch.clear();  // no channel without a stimulus that drives it
+  rig->circuit = scene_circuit(scene);  // only the senses a stimulus drives
   if (nd.fault_hang_at_step > 0 && backend == "float")
     throw SceneError(scene.source + ": driver.fault_hang_at_step: needs the rtl or hls backend (float has no engine)");
   if (!options.trace_fst.empty() && backend != "rtl")
@@ -106,11 +105,20 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
   sp.stretch_gain_mV = nd.stretch_gain_mV;
   sp.command_mV = nd.command_mV;
   sp.command = nd.command;
+  sp.touch_gain_mV_per_uN = nd.touch_gain_mV_per_uN;
+  sp.harsh_touch_gain_mV_per_uN = nd.harsh_touch_gain_mV_per_uN;
+  sp.attractant_gain_mV_per_mM = nd.attractant_gain_mV_per_mM;
+  sp.repellent_gain_mV_per_mM = nd.repellent_gain_mV_per_mM;
+  sp.warmth_gain_mV_per_K = nd.warmth_gain_mV_per_K;
+  sp.adaptation_tau_s = nd.adaptation_tau_s;
   rig->encoder = std::make_unique<neural::SensoryEncoder>(model, rig->circuit, sp);
   neural::LoopSettings ls;
   ls.physics_steps_per_neural_step = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));
   ls.muscle_gain = nd.muscle_gain;
-  rig->loop = std::make_unique<neural::ClosedLoop>(model, state, stepper, *rig->backend, *rig->encoder, ls);
+  const neural::Environment& env = scene.environment;
+  const bool senses_plate = !env.sources.empty() || env.thermal.has_value();
+  rig->loop = std::make_unique<neural::ClosedLoop>(model, state, stepper, *rig->backend, *rig->encoder, ls,
+                                                   senses_plate ? &env : nullptr);
 
   rig->neurons << std::setprecision(9) << "time_s";
   for (const neural::Neuron& n : rig->circuit.network.neurons) rig->neurons << ',' << n.name << "_mV";
@@ -161,8 +169,7 @@ class SceneRun {
     per_tick_ = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
     ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
     summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
-    if (!scene.touches.empty())
-      stimuli_ << std::setprecision(9) << "time_s,stimulus,kind,event,position,anterior_uN,posterior_uN\n";
+    if (has_stimuli()) stimuli_ << std::setprecision(9) << "time_s,stimulus,kind,event,position,force_uN,x_mm,y_mm\n";
     active_.assign(scene.touches.size(), 0);
   }
 
@@ -174,21 +181,23 @@ class SceneRun {
     const NeuralDriver& nd = scene_.neural;
     if (rig_) {
       const double t = state_.time;
+      if (tick_ == 0) log_fields();
       // What the touch sensors feel at this step's sample. Every onset and
       // end is logged, even of a touch that leaves the sum unchanged (a
       // 0 uN control).
-      const TouchForce now = touch_at(scene_.touches, t);
+      const neural::Mechanical now = touch_at(scene_.touches, t);
       for (std::size_t i = 0; i < scene_.touches.size(); ++i) {
         const TouchStimulus& s = scene_.touches[i];
         const bool on = t >= s.time && t < s.time + s.duration;
         if (on == (active_[i] != 0)) continue;
         active_[i] = on;
-        stimuli_ << t << ',' << i << ",touch," << (on ? "on," : "off,") << s.position << ',' << now.anterior_uN << ','
-                 << now.posterior_uN << '\n';
+        stimuli_ << t << ',' << i << ',' << to_string(s.kind) << ',' << (on ? "on," : "off,");
+        if (s.kind != TouchStimulus::Kind::tap) stimuli_ << s.position;
+        stimuli_ << ',' << s.force_uN << ",,\n";
       }
-      if (now.anterior_uN != touch_.anterior_uN || now.posterior_uN != touch_.posterior_uN) {
+      if (!(now == touch_)) {
         touch_ = now;
-        rig_->loop->set_touch(touch_.anterior_uN, touch_.posterior_uN);
+        rig_->loop->set_mechanical(touch_);
       }
       if (rig_->rtl && !options_.trace_fst.empty())
         rig_->rtl->set_tracing(t >= options_.trace_from && t <= options_.trace_to);
@@ -252,7 +261,9 @@ class SceneRun {
                 {"deadline_slack_ns", summary_.deadline_slack_ns},
                 {"warned_deadline", warned_deadline_},
                 {"linear_iterations", linear_iterations_},
-                {"touch", {touch_.anterior_uN, touch_.posterior_uN}},
+                {"touch",
+                 {touch_.gentle_anterior_uN, touch_.gentle_posterior_uN, touch_.harsh_anterior_uN,
+                  touch_.harsh_posterior_uN}},
                 {"active", active_}};
     j["outputs"] = {{"trajectory", trajectory_.str()}, {"stimuli", stimuli_.str()}};
     if (rig_) {
@@ -281,7 +292,9 @@ class SceneRun {
     summary_.deadline_slack_ns = r.at("deadline_slack_ns").get<double>();
     warned_deadline_ = r.at("warned_deadline").get<bool>();
     linear_iterations_ = r.at("linear_iterations").get<double>();
-    touch_ = {r.at("touch").at(0).get<double>(), r.at("touch").at(1).get<double>()};
+    const nlohmann::json& touch = r.at("touch");
+    touch_ = {touch.at(0).get<double>(), touch.at(1).get<double>(), touch.at(2).get<double>(),
+              touch.at(3).get<double>()};
     active_ = r.at("active").get<std::vector<char>>();
     if (active_.size() != scene_.touches.size()) throw CheckpointError(what + ": stimulus count differs from its scene");
     const nlohmann::json& out = j.at("outputs");
@@ -299,7 +312,7 @@ class SceneRun {
   RunSummary finish(const fs::path& dir) {
     const NeuralDriver& nd = scene_.neural;
     write_file(dir / "trajectory.csv", trajectory_.str());
-    if (!scene_.touches.empty()) write_file(dir / "stimuli.csv", stimuli_.str());
+    if (has_stimuli()) write_file(dir / "stimuli.csv", stimuli_.str());
     RunSummary summary = summary_;
     if (rig_) {
       write_file(dir / "neurons.csv", rig_->neurons.str());
@@ -356,18 +369,7 @@ class SceneRun {
                       {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "
                                   "muscle_gain x theta one neural step later"}};
     }
-    if (!scene_.touches.empty()) {
-      nlohmann::json responses = nlohmann::json::array();
-      for (const TouchStimulus& s : scene_.touches) {
-        const auto latency = reversal_latency(frames_, s.time);
-        responses.push_back({{"type", "touch"},
-                             {"time_s", s.time},
-                             {"position", s.position},
-                             {"force_uN", s.force_uN},
-                             {"reversal_latency_s", latency ? nlohmann::json(*latency) : nlohmann::json(nullptr)}});
-      }
-      j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses}};
-    }
+    if (has_stimuli()) j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses()}};
     write_wcon(dir / "trajectory.wcon", frames_, scene_.source);
     j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
     write_file(dir / "summary.json", j.dump(2) + '\n');
@@ -377,6 +379,64 @@ class SceneRun {
   }
 
  private:
+  bool has_stimuli() const {
+    return !scene_.touches.empty() || !scene_.environment.sources.empty() || scene_.environment.thermal.has_value();
+  }
+
+  // The plate's fields are there from the start: one "on" row each.
+  void log_fields() {
+    const neural::Environment& env = scene_.environment;
+    std::size_t index = scene_.touches.size();
+    for (const neural::ChemicalSource& c : env.sources)
+      stimuli_ << state_.time << ',' << index++ << ',' << (c.repellent ? "repellent" : "attractant") << ",on,,,"
+               << 1e3 * c.at.x() << ',' << 1e3 * c.at.y() << '\n';
+    if (env.thermal)
+      stimuli_ << state_.time << ',' << index << ",temperature,on,,," << 1e3 * env.thermal->at.x() << ','
+               << 1e3 * env.thermal->at.y() << '\n';
+  }
+
+  // What each stimulus did, measured on the recorded midlines (the nose is
+  // the head's ring centre, the first midline point).
+  nlohmann::json responses() const {
+    nlohmann::json out = nlohmann::json::array();
+    for (const TouchStimulus& s : scene_.touches) {
+      const auto latency = reversal_latency(frames_, s.time);
+      nlohmann::json r = {{"type", to_string(s.kind)},
+                          {"time_s", s.time},
+                          {"force_uN", s.force_uN},
+                          {"reversal_latency_s", latency ? nlohmann::json(*latency) : nlohmann::json(nullptr)},
+                          // Along the body axis, forward positive, over the
+                          // stimulus and the same time just before it.
+                          {"speed_before_mm_per_s", 1e3 * axial_speed(frames_, s.time - s.duration, s.time)},
+                          {"speed_during_mm_per_s", 1e3 * axial_speed(frames_, s.time, s.time + s.duration)}};
+      if (s.kind != TouchStimulus::Kind::tap) r["position"] = s.position;
+      out.push_back(r);
+    }
+    const Eigen::Vector2d first = frames_.front().points.front(), last = frames_.back().points.front();
+    for (const neural::ChemicalSource& c : scene_.environment.sources) {
+      double closest = 1e300;
+      for (const physics::MidlineFrame& f : frames_) closest = std::min(closest, (f.points.front() - c.at).norm());
+      const double d0 = (first - c.at).norm(), d1 = (last - c.at).norm();
+      out.push_back({{"type", "chemical"},
+                     {"kind", c.repellent ? "repellent" : "attractant"},
+                     {"initial_distance_mm", 1e3 * d0},
+                     {"final_distance_mm", 1e3 * d1},
+                     {"closest_distance_mm", 1e3 * closest},
+                     {"approach_mm", 1e3 * (d0 - d1)},
+                     {"initial_mM", c.concentration_mM(first)},
+                     {"final_mM", c.concentration_mM(last)}});
+    }
+    if (const auto& t = scene_.environment.thermal) {
+      const double t0 = t->temperature_C(first), t1 = t->temperature_C(last);
+      out.push_back({{"type", "temperature"},
+                     {"preferred_C", t->preferred_C},
+                     {"initial_C", t0},
+                     {"final_C", t1},
+                     {"approach_K", std::abs(t0 - t->preferred_C) - std::abs(t1 - t->preferred_C)}});
+    }
+    return out;
+  }
+
   static void replace_text(std::ostringstream& out, const std::string& text) {
     out.str("");
     out << text;
@@ -399,8 +459,8 @@ class SceneRun {
   RunSummary summary_;  // the running maxima and sums; the rest is filled in by finish()
   bool warned_deadline_ = false;
   double linear_iterations_ = 0.0;
-  TouchForce touch_;
-  std::vector<char> active_;  // each touch on at the last sample
+  neural::Mechanical touch_;
+  std::vector<char> active_;  // each timed stimulus on at the last sample
 };
 
 std::string run_backend(const Scene& scene, const RunOptions& options) {

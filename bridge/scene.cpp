@@ -262,6 +262,19 @@ Scene parse_scene(const json& document, const std::string& name) {
       nd.muscle_gain = d.number("muscle_gain", preset_amplitude, 0.0, 1e6, "0..1e6 (physics theta per unit engine theta)");
       nd.stretch_gain_mV = d.number("stretch_gain_mV", nd.stretch_gain_mV, -1e5, 1e5, "-1e5..1e5 mV per unit strain");
       nd.command_mV = d.number("command_mV", nd.command_mV, -500.0, 500.0, "-500..500 mV");
+      {
+        Reader g = d.child("senses");
+        nd.touch_gain_mV_per_uN = g.number("touch_mV_per_uN", nd.touch_gain_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
+        nd.harsh_touch_gain_mV_per_uN =
+            g.number("harsh_touch_mV_per_uN", nd.harsh_touch_gain_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
+        nd.attractant_gain_mV_per_mM =
+            g.number("attractant_mV_per_mM", nd.attractant_gain_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
+        nd.repellent_gain_mV_per_mM =
+            g.number("repellent_mV_per_mM", nd.repellent_gain_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
+        nd.warmth_gain_mV_per_K = g.number("warmth_mV_per_K", nd.warmth_gain_mV_per_K, 0.0, 1e4, "0..1e4 mV/K");
+        nd.adaptation_tau_s = g.number("adaptation_tau_s", nd.adaptation_tau_s, 1e-3, 1e3, "1e-3..1e3 s");
+        g.finish();
+      }
       nd.fpga_clock_hz = 1e6 * d.number("fpga_clock_mhz", 1e-6 * nd.fpga_clock_hz, 0.1, 1000.0, "0.1..1000 MHz");
       nd.require_realtime_hardware = d.boolean("require_realtime_hardware", nd.require_realtime_hardware);
       nd.fault_hang_at_step = d.integer("fault_hang_at_step", 0, 0, 1000000000);
@@ -282,16 +295,49 @@ Scene parse_scene(const json& document, const std::string& name) {
     }
   }
   top.objects("stimuli", [&](Reader& s, std::size_t) {
-    s.choice("type", "touch", {"touch"});
+    const std::string type =
+        s.choice("type", "touch", {"touch", "harsh_touch", "tap", "chemical", "temperature"});
+    if (type == "chemical") {
+      neural::ChemicalSource c;
+      c.repellent = s.choice("kind", "attractant", {"attractant", "repellent"}) == "repellent";
+      const auto xy = s.pair("at_mm", {0.0, 0.0}, 1e4, "[x, y] in mm, |x|, |y| <= 1e4");
+      c.at = 1e-3 * Eigen::Vector2d(xy[0], xy[1]);
+      c.peak_mM = s.number("peak_mM", c.peak_mM, 0.0, 1e4, "0..1e4 mM");
+      const bool gaussian = s.choice("profile", "gaussian", {"gaussian", "diffusion"}) == "gaussian";
+      c.profile = gaussian ? neural::ChemicalSource::Profile::gaussian : neural::ChemicalSource::Profile::diffusion;
+      if (gaussian) c.sigma_m = 1e-3 * s.number("sigma_mm", 1e3 * c.sigma_m, 1e-3, 1e3, "1e-3..1e3 mm");
+      else c.radius_m = 1e-3 * s.number("radius_mm", 1e3 * c.radius_m, 1e-3, 1e3, "1e-3..1e3 mm");
+      scene.environment.sources.push_back(c);
+      return;
+    }
+    if (type == "temperature") {
+      if (scene.environment.thermal) s.fail(s.key_path("type"), "a scene has at most one temperature field");
+      neural::ThermalGradient t;
+      const auto xy = s.pair("at_mm", {0.0, 0.0}, 1e4, "[x, y] in mm, |x|, |y| <= 1e4");
+      t.at = 1e-3 * Eigen::Vector2d(xy[0], xy[1]);
+      t.at_C = s.number("at_C", t.at_C, -20.0, 60.0, "-20..60 degrees C");
+      const auto g = s.pair("gradient_C_per_mm", {0.0, 0.0}, 100.0, "[gx, gy] in degrees C per mm, each within +-100");
+      t.gradient_C_per_m = 1e3 * Eigen::Vector2d(g[0], g[1]);
+      t.preferred_C = s.number("preferred_C", t.preferred_C, -20.0, 60.0, "-20..60 degrees C (the cultivation temperature)");
+      scene.environment.thermal = t;
+      return;
+    }
     TouchStimulus t;
+    t.kind = type == "touch" ? TouchStimulus::Kind::gentle
+             : type == "harsh_touch" ? TouchStimulus::Kind::harsh
+                                     : TouchStimulus::Kind::tap;
     t.time = s.number("time_s", t.time, 0.0, 1e5, "0..1e5 s");
-    t.duration = s.number("duration_s", t.duration, 1e-6, 1e5, "1e-6..1e5 s");
-    t.position = s.number("position", t.position, 0.0, 1.0, "0..1 (0 = head, 1 = tail)");
-    t.force_uN = s.number("force_uN", t.force_uN, 0.0, 1e3, "0..1000 uN");
+    t.duration = s.number("duration_s", t.kind == TouchStimulus::Kind::tap ? 0.2 : t.duration, 1e-6, 1e5,
+                          "1e-6..1e5 s");
+    if (t.kind != TouchStimulus::Kind::tap)
+      t.position = s.number("position", t.position, 0.0, 1.0, "0..1 (0 = head, 1 = tail)");
+    const double force = t.kind == TouchStimulus::Kind::harsh ? 100.0 : t.force_uN;
+    t.force_uN = s.number("force_uN", force, 0.0, 1e4, "0..10000 uN");
     scene.touches.push_back(t);
   });
-  if (!scene.touches.empty() && !scene.neural.enabled)
-    top.fail("stimuli", "touch is sensed by neurons; it needs driver.type \"neural\"");
+  if ((!scene.touches.empty() || !scene.environment.sources.empty() || scene.environment.thermal) &&
+      !scene.neural.enabled)
+    top.fail("stimuli", "stimuli are sensed by neurons; they need driver.type \"neural\"");
   {
     Reader r = top.child("run");
     scene.run.duration = r.number("duration_s", scene.run.duration, 1e-6, 1e5, "1e-6..1e5 s");

@@ -28,7 +28,39 @@ neural::Circuit scene_circuit(const Scene& scene) {
   } catch (const neural::NetworkError& e) {
     throw SceneError(scene.source + ": driver.ablate: " + e.what());
   }
+  // No sensory channel without a stimulus that drives it: the neurons stay
+  // (they are part of the circuit), their input is not computed.
+  const auto driven = driven_senses(scene);
+  std::erase_if(circuit.sensors,
+                [&](const neural::SensoryNeuron& n) { return !driven[static_cast<std::size_t>(n.sense)]; });
   return circuit;
+}
+
+std::array<bool, neural::kSenseCount> driven_senses(const Scene& scene) {
+  std::array<bool, neural::kSenseCount> on{};
+  const auto set = [&](neural::Sense s) { on[static_cast<std::size_t>(s)] = true; };
+  for (const TouchStimulus& t : scene.touches) {
+    const bool anterior = t.position < 0.5;
+    switch (t.kind) {
+      case TouchStimulus::Kind::gentle:
+        set(anterior ? neural::Sense::gentle_touch_anterior : neural::Sense::gentle_touch_posterior);
+        break;
+      case TouchStimulus::Kind::harsh:
+        set(anterior ? neural::Sense::harsh_touch_anterior : neural::Sense::harsh_touch_posterior);
+        break;
+      case TouchStimulus::Kind::tap:
+        set(neural::Sense::gentle_touch_anterior);
+        set(neural::Sense::gentle_touch_posterior);
+        break;
+    }
+  }
+  if (scene.environment.has_attractant()) {
+    set(neural::Sense::attractant_rise);
+    set(neural::Sense::attractant_fall);
+  }
+  if (scene.environment.has_repellent()) set(neural::Sense::repellent);
+  if (scene.environment.thermal) set(neural::Sense::warmth);
+  return on;
 }
 
 std::vector<std::string> explain_scene(const Scene& scene) {
@@ -87,9 +119,23 @@ std::vector<std::string> explain_scene(const Scene& scene) {
   s << circuit.proprioceptors.size() << " proprioceptive inputs";
   line("proprioception", s);
   s.str("");
-  if (scene.touches.empty()) s << "none (no touch stimulus)";
-  else s << circuit.touch.size() << " touch neurons, " << scene.touches.size() << " touch stimuli";
-  line("touch", s);
+  // One line per sense a stimulus drives, with the neurons that sense it.
+  for (int k = 0; k < neural::kSenseCount; ++k) {
+    const auto sense = static_cast<neural::Sense>(k);
+    std::vector<std::string> names;
+    for (const neural::SensoryNeuron& n : circuit.sensors)
+      if (n.sense == sense) names.push_back(circuit.network.neurons[static_cast<std::size_t>(n.neuron)].name);
+    if (names.empty()) continue;
+    s << names.size() << (names.size() == 1 ? " neuron" : " neurons") << " (";
+    for (std::size_t i = 0; i < names.size(); ++i) s << (i ? ", " : "") << names[i];
+    s << ")";
+    line(std::string("sense: ") + neural::to_string(sense), s);
+    s.str("");
+  }
+  s << scene.touches.size() << " timed (touch, harsh touch, tap), " << scene.environment.sources.size()
+    << " chemical sources, " << (scene.environment.thermal ? "a" : "no") << " temperature field";
+  if (circuit.sensors.empty()) s << "; no sensory channel";
+  line("stimuli", s);
   s.str("");
   const auto& command = nd.command > 0 ? circuit.forward_command : nd.command < 0 ? circuit.backward_command
                                                                                    : std::vector<int>{};

@@ -50,7 +50,8 @@ lockworm_test(test_closed_loop SOURCES neural/test_closed_loop.cpp LIBS lockworm
 # end to end with their measured effect (system).
 lockworm_test(test_stimuli SOURCES bridge/test_stimuli.cpp bridge/test_wcon.cpp LIBS lockworm_bridge lockworm_neural LABELS unit)
 lockworm_test(test_checkpoint SOURCES bridge/test_checkpoint.cpp LIBS lockworm_bridge lockworm_neural LABELS unit)
-lockworm_test(test_experiments SOURCES bridge/test_experiments.cpp LIBS lockworm_bridge LABELS system)
+lockworm_test(test_experiments SOURCES bridge/test_experiments.cpp bridge/test_sensory_experiments.cpp
+              LIBS lockworm_bridge LABELS system)
 target_compile_definitions(test_experiments PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
 # The browser report: its data encoding (unit), a real page in headless

@@ -1,11 +1,14 @@
 // Experiments' building blocks against hand-worked cases: ablation (names,
-// classes, renumbering, errors), the touch schedule, the reversal latency on
+// classes, renumbering, errors), the touch schedule, the plate's fields, the
+// senses' levels against their defining formulas, the reversal latency on
 // synthetic tracks, and the scene keys that carry them.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "bridge/circuits.hpp"
+#include "bridge/closed_loop.hpp"
+#include "bridge/neural_backend.hpp"
 #include "bridge/scene.hpp"
 #include "bridge/scene_model.hpp"
 #include "bridge/stimuli.hpp"
@@ -53,7 +56,7 @@ TEST(Ablate, AClassRemovesItsMembersOnly) {
   EXPECT_EQ(count_prefix(c.network, "DB_u"), 0);
   EXPECT_EQ(count_prefix(c.network, "DD_u"), 12) << "DD is not in class DB";
   EXPECT_NE(c.network.find("AVM"), -1);
-  for (const auto& t : c.touch) EXPECT_NE(c.network.neurons[static_cast<std::size_t>(t.neuron)].name, "ALM");
+  for (const auto& t : c.sensors) EXPECT_NE(c.network.neurons[static_cast<std::size_t>(t.neuron)].name, "ALM");
 }
 
 TEST(Ablate, AnUnknownNameIsAnError) {
@@ -69,13 +72,56 @@ TEST(Ablate, AnUnknownNameIsAnError) {
 }
 
 TEST(Touch, ForcesAddUpByHalfWhileActive) {
-  const std::vector<bridge::TouchStimulus> t{{1.0, 0.5, 0.1, 2.0}, {1.2, 1.0, 0.3, 1.0}, {1.0, 2.0, 0.9, 4.0}};
-  EXPECT_EQ(bridge::touch_at(t, 0.99).anterior_uN, 0.0);
-  EXPECT_EQ(bridge::touch_at(t, 1.0).anterior_uN, 2.0);
-  EXPECT_EQ(bridge::touch_at(t, 1.3).anterior_uN, 3.0);
-  EXPECT_EQ(bridge::touch_at(t, 1.5).anterior_uN, 1.0) << "the first touch ends at 1.5 (half-open)";
-  EXPECT_EQ(bridge::touch_at(t, 1.5).posterior_uN, 4.0);
-  EXPECT_EQ(bridge::touch_at(t, 3.0).posterior_uN, 0.0);
+  using K = bridge::TouchStimulus::Kind;
+  const std::vector<bridge::TouchStimulus> t{
+      {K::gentle, 1.0, 0.5, 0.1, 2.0}, {K::gentle, 1.2, 1.0, 0.3, 1.0}, {K::gentle, 1.0, 2.0, 0.9, 4.0}};
+  EXPECT_EQ(bridge::touch_at(t, 0.99).gentle_anterior_uN, 0.0);
+  EXPECT_EQ(bridge::touch_at(t, 1.0).gentle_anterior_uN, 2.0);
+  EXPECT_EQ(bridge::touch_at(t, 1.3).gentle_anterior_uN, 3.0);
+  EXPECT_EQ(bridge::touch_at(t, 1.5).gentle_anterior_uN, 1.0) << "the first touch ends at 1.5 (half-open)";
+  EXPECT_EQ(bridge::touch_at(t, 1.5).gentle_posterior_uN, 4.0);
+  EXPECT_EQ(bridge::touch_at(t, 3.0).gentle_posterior_uN, 0.0);
+}
+
+// Harsh touch reaches FLP/PVD only; a tap every gentle touch neuron.
+TEST(Touch, HarshTouchAndTapReachTheirOwnSenses) {
+  using K = bridge::TouchStimulus::Kind;
+  const std::vector<bridge::TouchStimulus> t{
+      {K::harsh, 0.0, 1.0, 0.1, 100.0}, {K::harsh, 0.0, 1.0, 0.8, 50.0}, {K::tap, 0.5, 0.01, 0.0, 3.0}};
+  const neural::Mechanical harsh = bridge::touch_at(t, 0.2);
+  EXPECT_EQ(harsh, (neural::Mechanical{0.0, 0.0, 100.0, 50.0}));
+  const neural::Mechanical tap = bridge::touch_at(t, 0.505);
+  EXPECT_EQ(tap, (neural::Mechanical{3.0, 3.0, 100.0, 50.0}));
+  EXPECT_EQ(bridge::touch_at(t, 0.52), harsh) << "the tap lasts 10 ms";
+}
+
+// The plate's fields against their formulas at chosen points.
+TEST(Environment, ProfilesMatchTheirFormulas) {
+  neural::ChemicalSource g;
+  g.at = {1e-3, 0.0};
+  g.peak_mM = 2.0;
+  g.sigma_m = 1e-3;
+  EXPECT_DOUBLE_EQ(g.concentration_mM({1e-3, 0.0}), 2.0);
+  EXPECT_NEAR(g.concentration_mM({2e-3, 0.0}), 2.0 * std::exp(-0.5), 1e-15);
+  EXPECT_NEAR(g.concentration_mM({1e-3, 2e-3}), 2.0 * std::exp(-2.0), 1e-15);
+  neural::ChemicalSource d = g;
+  d.profile = neural::ChemicalSource::Profile::diffusion;
+  d.radius_m = 0.5e-3;
+  EXPECT_EQ(d.concentration_mM({1e-3, 0.0}), 2.0) << "at the source itself";
+  EXPECT_EQ(d.concentration_mM({1.4e-3, 0.0}), 2.0) << "inside its radius";
+  EXPECT_NEAR(d.concentration_mM({3e-3, 0.0}), 2.0 * 0.25, 1e-15) << "1/r outside";
+  neural::Environment env;
+  env.sources = {g, d};
+  env.sources[1].repellent = true;
+  EXPECT_TRUE(env.has_attractant());
+  EXPECT_TRUE(env.has_repellent());
+  EXPECT_DOUBLE_EQ(env.attractant_mM({1e-3, 0.0}), 2.0);
+  EXPECT_DOUBLE_EQ(env.repellent_mM({3e-3, 0.0}), 0.5);
+  neural::ThermalGradient th;
+  th.at = {1e-3, 1e-3};
+  th.at_C = 20.0;
+  th.gradient_C_per_m = {500.0, -100.0};  // 0.5 and -0.1 C per mm
+  EXPECT_NEAR(th.temperature_C({3e-3, 2e-3}), 20.0 + 1.0 - 0.1, 1e-12);
 }
 
 // A straight worm along +x, head at +x, moving with centroid x(t).
@@ -130,7 +176,7 @@ TEST(SceneStimuli, KeysAreCheckedAndResolved) {
   EXPECT_NE(error(R"({"stimuli": {"type": "touch"}})").find("stimuli: must be an array"), std::string::npos);
   EXPECT_NE(error(R"({"driver": {"ablate": "AVB"}})").find("driver.ablate: must be an array of strings"),
             std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "sine", "ablate": null}})").find("stimuli: touch is sensed by neurons"),
+  EXPECT_NE(error(R"({"driver": {"type": "sine", "ablate": null}})").find("stimuli: stimuli are sensed by neurons"),
             std::string::npos);
 }
 
@@ -140,6 +186,122 @@ std::string component(const std::vector<std::string>& lines, const std::string& 
   return "(absent)";
 }
 
+// What the nose senses, step by step, against the definitions worked out
+// here from the nose's position: ASEL the attractant's rise above a
+// first-order lag of it, ASER the fall, ASH the repellent itself, AFD the
+// temperature's change signed by the side of the preferred one. The body is
+// carried 20 um along x between steps so that every level changes.
+TEST(Senses, LevelsFollowTheirDefinitionsAtTheNose) {
+  physics::ModelParams params = physics::preset_physiological();
+  params.body.rings = 13;
+  const physics::Model model = physics::Model::worm(params);
+  physics::State state = model.initial_state({});
+  physics::Stepper stepper(model);
+  const Circuit circuit = neural::motor_circuit();
+  auto backend = neural::make_float_backend(circuit.network, params.dt);
+  neural::SensoryParams sp;
+  sp.adaptation_tau_s = 0.01;  // ten steps
+  const neural::SensoryEncoder encoder(model, circuit, sp);
+  neural::Environment env;
+  neural::ChemicalSource food;
+  food.at = {3e-3, 0.0};
+  neural::ChemicalSource copper;
+  copper.repellent = true;
+  copper.profile = neural::ChemicalSource::Profile::diffusion;
+  copper.at = {-2e-3, 1e-3};
+  env.sources = {food, copper};
+  neural::ThermalGradient heat;
+  heat.gradient_C_per_m = {1000.0, 0.0};  // 1 C/mm, warmer ahead
+  heat.preferred_C = 15.0;                // the worm is above it
+  env.thermal = heat;
+  neural::ClosedLoop loop(model, state, stepper, *backend, encoder, {}, &env);
+  const int asel = circuit.network.find("ASEL"), aser = circuit.network.find("ASER");
+  double c_lag = 0.0, t_lag = 0.0;
+  for (int step = 0; step < 40; ++step) {
+    for (Eigen::Index i = 0; i < state.x.size(); i += 3) state.x[i] += 20e-6;
+    const physics::Vec3 nose = physics::ring_centres(model, state.x).front();
+    const Eigen::Vector2d at(nose.x(), nose.y());
+    const double c = food.concentration_mM(at), t = heat.temperature_C(at);
+    if (step == 0) c_lag = c, t_lag = t;
+    loop.advance();
+    using neural::Sense;
+    EXPECT_NEAR(neural::level(loop.senses(), Sense::attractant_rise), c - c_lag, 1e-12) << step;
+    EXPECT_NEAR(neural::level(loop.senses(), Sense::attractant_fall), c_lag - c, 1e-12) << step;
+    EXPECT_NEAR(neural::level(loop.senses(), Sense::repellent), copper.concentration_mM(at), 1e-12) << step;
+    EXPECT_NEAR(neural::level(loop.senses(), Sense::warmth), t - t_lag, 1e-9) << step;
+    // The encoder's drive is the gain times the level (nothing else reaches them).
+    EXPECT_NEAR(loop.drive()[static_cast<std::size_t>(asel)], sp.attractant_gain_mV_per_mM * (c - c_lag), 1e-9);
+    EXPECT_NEAR(loop.drive()[static_cast<std::size_t>(aser)], sp.attractant_gain_mV_per_mM * (c_lag - c), 1e-9);
+    c_lag += 0.1 * (c - c_lag);
+    t_lag += 0.1 * (t - t_lag);
+  }
+  EXPECT_GT(neural::level(loop.senses(), neural::Sense::attractant_rise), 0.0) << "moving towards the food";
+  EXPECT_GT(neural::level(loop.senses(), neural::Sense::warmth), 0.0) << "warming above the preferred temperature";
+}
+
+TEST(Scene, ChemicalAndTemperatureStimuliParse) {
+  const bridge::Scene s = bridge::parse_scene(nlohmann::json::parse(R"({
+      "driver": {"type": "neural", "senses": {"attractant_mV_per_mM": 50}},
+      "stimuli": [{"type": "chemical", "at_mm": [2, -1], "sigma_mm": 0.5},
+                  {"type": "chemical", "kind": "repellent", "profile": "diffusion", "radius_mm": 0.1},
+                  {"type": "temperature", "gradient_C_per_mm": [0, 0.5], "preferred_C": 25},
+                  {"type": "harsh_touch", "time_s": 1, "position": 0.8},
+                  {"type": "tap", "time_s": 2}]})"),
+                                              "t.json");
+  ASSERT_EQ(s.environment.sources.size(), 2u);
+  EXPECT_EQ(s.environment.sources[0].at, Eigen::Vector2d(2e-3, -1e-3));
+  EXPECT_DOUBLE_EQ(s.environment.sources[0].sigma_m, 0.5e-3);
+  EXPECT_TRUE(s.environment.sources[1].repellent);
+  EXPECT_EQ(s.environment.sources[1].profile, neural::ChemicalSource::Profile::diffusion);
+  ASSERT_TRUE(s.environment.thermal.has_value());
+  EXPECT_DOUBLE_EQ(s.environment.thermal->gradient_C_per_m.y(), 500.0);
+  EXPECT_EQ(s.neural.attractant_gain_mV_per_mM, 50.0);
+  ASSERT_EQ(s.touches.size(), 2u);
+  EXPECT_EQ(s.touches[0].kind, bridge::TouchStimulus::Kind::harsh);
+  EXPECT_EQ(s.touches[0].force_uN, 100.0) << "harsh touch defaults to a wire pick's force";
+  EXPECT_EQ(s.touches[1].kind, bridge::TouchStimulus::Kind::tap);
+  EXPECT_EQ(s.resolved["stimuli"][4]["duration_s"], 0.2);
+  EXPECT_FALSE(s.resolved["stimuli"][4].contains("position")) << "a tap has no position";
+
+  const auto error = [](const char* text) {
+    try {
+      bridge::parse_scene(nlohmann::json::parse(text), "t.json");
+    } catch (const bridge::SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "chemical", "kind": "food"}]})")
+                .find("t.json: stimuli[0].kind: 'food' is not allowed; allowed: attractant, repellent"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "temperature"}, {"type": "temperature"}]})")
+                .find("stimuli[1].type: a scene has at most one temperature field"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "chemical", "at_mm": [1]}]})")
+                .find("stimuli[0].at_mm: must be an array of two numbers"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "tap", "position": 0.5}]})")
+                .find("stimuli[0].position: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"driver": {"type": "neural", "senses": {"smell": 1}}})").find("driver.senses.smell: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"stimuli": [{"type": "chemical"}]})").find("stimuli are sensed by neurons"), std::string::npos);
+}
+
+// Only the senses a stimulus drives get a channel.
+TEST(ExplainScene, ListsTheSensesTheStimuliDrive) {
+  const auto lines = bridge::explain_scene(bridge::parse_scene(nlohmann::json::parse(R"({
+      "driver": {"type": "neural"},
+      "stimuli": [{"type": "chemical"}, {"type": "harsh_touch", "position": 0.9}]})"),
+                                                               "t.json"));
+  EXPECT_EQ(component(lines, "sense: attractant rising"), "1 neuron (ASEL)");
+  EXPECT_EQ(component(lines, "sense: attractant falling"), "1 neuron (ASER)");
+  EXPECT_EQ(component(lines, "sense: harsh touch, posterior"), "1 neuron (PVD)");
+  EXPECT_EQ(component(lines, "sense: harsh touch, anterior"), "(absent)");
+  EXPECT_EQ(component(lines, "sense: gentle touch, anterior"), "(absent)");
+  EXPECT_EQ(component(lines, "sense: warmth"), "(absent)");
+}
+
 // `lockworm check --explain`: the scene's model lists only what it names,
 // and the engine's cycle count falls with the circuit.
 TEST(ExplainScene, ListsOnlyWhatTheSceneNames) {
@@ -147,7 +309,7 @@ TEST(ExplainScene, ListsOnlyWhatTheSceneNames) {
   const auto intact = bridge::explain_scene(bridge::parse_scene(neural, "n.json"));
   EXPECT_NE(component(intact, "floor contact").find("Signorini/Coulomb"), std::string::npos);
   EXPECT_EQ(component(intact, "drag"), "none");
-  EXPECT_EQ(component(intact, "touch"), "none (no touch stimulus)");
+  EXPECT_NE(component(intact, "stimuli").find("no sensory channel"), std::string::npos);
 
   auto water = neural;
   water["medium"] = {{"type", "liquid"}};

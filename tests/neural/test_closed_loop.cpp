@@ -156,7 +156,7 @@ TEST(SensoryEncoder, StretchSignsFollowTheBend) {
   const std::size_t mid = dorsal.size() / 2;
   EXPECT_LT(ventral[mid], dorsal[mid]);
   std::vector<double> drive;
-  w.encoder.encode(w.state, 0.0, 0.0, drive);
+  w.encoder.encode(w.state, neural::SenseLevels{}, drive);
   const Network& net = w.circuit.network;
   EXPECT_LT(drive[static_cast<std::size_t>(net.find("DB_u6"))], 0.0);
   EXPECT_GT(drive[static_cast<std::size_t>(net.find("VB_u6"))], 0.0);
