@@ -252,6 +252,23 @@ bool in_class(const std::string& name, const std::string& cls) {
 
 }  // namespace
 
+void override_neurons(Circuit& c, const std::vector<NeuronOverride>& overrides) {
+  for (const NeuronOverride& o : overrides) {
+    bool found = false;
+    for (Neuron& n : c.network.neurons) {
+      if (n.name != o.neurons && !in_class(n.name, o.neurons)) continue;
+      found = true;
+      if (o.model) n.model = *o.model;
+      if (o.capacitance_pF) n.capacitance_pF = *o.capacitance_pF;
+      if (o.leak_nS) n.leak_nS = *o.leak_nS;
+      if (o.rest_mV) n.rest_mV = *o.rest_mV;
+      if (o.on_mV) n.on_mV = *o.on_mV;
+      if (o.off_mV) n.off_mV = *o.off_mV;
+    }
+    if (!found) throw NetworkError("'" + o.neurons + "' names no neuron or neuron class of the " + c.name + " circuit");
+  }
+}
+
 std::vector<std::string> ablate(Circuit& c, const std::vector<std::string>& names) {
   Network& net = c.network;
   std::vector<bool> gone(net.neurons.size(), false);

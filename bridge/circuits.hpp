@@ -43,6 +43,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -107,5 +108,16 @@ Circuit connectome_circuit(const std::filesystem::path& dir);
 // removed neurons' names; throws NetworkError naming the first entry that
 // matches no neuron.
 std::vector<std::string> ablate(Circuit& circuit, const std::vector<std::string>& names);
+
+// A scene's change to the neurons a name or class (as for ablate) selects:
+// each field that is set replaces the circuit's value.
+struct NeuronOverride {
+  std::string neurons;  // a name or a class
+  std::optional<NeuronModel> model;
+  std::optional<double> capacitance_pF, leak_nS, rest_mV, on_mV, off_mV;
+};
+// Applies the overrides in order (a later one wins where both select a
+// neuron). Throws NetworkError naming an entry that selects no neuron.
+void override_neurons(Circuit& circuit, const std::vector<NeuronOverride>& overrides);
 
 }  // namespace lockworm::neural

@@ -113,6 +113,26 @@ void ClosedLoop::restore(const LoopSnapshot& s) {
 
 void ClosedLoop::add_impulse(int neuron, double mV) { impulses_.emplace_back(neuron, mV); }
 
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+double noise_sample(std::uint64_t seed, std::uint64_t step, std::uint64_t neuron) {
+  const std::uint64_t key = splitmix64(splitmix64(seed) ^ step) ^ (neuron * 0xD1B54A32D192ED03ull);
+  const std::uint64_t a = splitmix64(key), b = splitmix64(key ^ 0xA5A5A5A5A5A5A5A5ull);
+  // 53-bit uniforms in (0, 1] and [0, 1).
+  const double u1 = (static_cast<double>(a >> 11) + 1.0) * 0x1.0p-53;
+  const double u2 = static_cast<double>(b >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+}
+
 void ClosedLoop::sample_senses() {
   senses_.fill(0.0);
   level(senses_, Sense::gentle_touch_anterior) = mechanical_.gentle_anterior_uN;
@@ -151,6 +171,9 @@ void ClosedLoop::advance() {
   sample_senses();
   encoder_.encode(state_, senses_, drive_);
   for (const auto& [n, mV] : impulses_) drive_[static_cast<std::size_t>(n)] += mV;
+  if (settings_.noise_mV > 0.0)
+    for (std::size_t i = 0; i < drive_.size(); ++i)
+      drive_[i] += settings_.noise_mV * noise_sample(settings_.seed, static_cast<std::uint64_t>(steps_), i);
   impulses_.clear();
   for (int i = 0; i < backend_.neuron_count(); ++i) backend_.set_drive(i, drive_[static_cast<std::size_t>(i)]);
   backend_.step();

@@ -61,7 +61,16 @@ class SensoryEncoder {
 struct LoopSettings {
   int physics_steps_per_neural_step = 1;
   double muscle_gain = 2000.0;  // physics theta per unit of engine theta (the decoder's one gain)
+  // Gaussian noise added to every neuron's drive, independent per neuron
+  // and step: a counter-based function of (seed, step, neuron), so a run
+  // and a resumed run draw the same numbers without any generator state.
+  double noise_mV = 0.0;
+  std::uint64_t seed = 0;
 };
+
+// The standard normal number of (seed, step, neuron) (Box-Muller on two
+// splitmix64 outputs).
+double noise_sample(std::uint64_t seed, std::uint64_t step, std::uint64_t neuron);
 
 // The loop's own state between two neural steps (the engine's and the
 // body's are saved by their owners).

@@ -115,6 +115,8 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
   neural::LoopSettings ls;
   ls.physics_steps_per_neural_step = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));
   ls.muscle_gain = nd.muscle_gain;
+  ls.noise_mV = scene.noise_mV;
+  ls.seed = static_cast<std::uint64_t>(scene.run.seed);
   const neural::Environment& env = scene.environment;
   const bool senses_plate = !env.sources.empty() || env.thermal.has_value();
   rig->loop = std::make_unique<neural::ClosedLoop>(model, state, stepper, *rig->backend, *rig->encoder, ls,

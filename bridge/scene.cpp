@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -133,12 +134,30 @@ class Reader {
     }
   }
 
+  // A number that is only set when given (no default to fill in).
+  std::optional<double> optional_number(const std::string& key, double lo, double hi, const std::string& allowed) {
+    if (!object_.contains(key)) {
+      used_.insert(key);
+      return std::nullopt;
+    }
+    return number(key, 0.0, lo, hi, allowed);
+  }
+
+  // The keys of this object, for objects keyed by names.
+  std::vector<std::string> keys() const {
+    std::vector<std::string> out;
+    for (auto it = object_.begin(); it != object_.end(); ++it) out.push_back(it.key());
+    return out;
+  }
+
   // A nested object; absent means all of its defaults.
   Reader child(const std::string& key) {
     static const json empty = json::object();
     const json* v = find(key);
     return Reader(v ? *v : empty, key_path(key), file_, resolved_[key]);
   }
+
+  bool has(const std::string& key) const { return object_.contains(key); }
 
   void finish() const {
     std::vector<std::string> known(used_.begin(), used_.end());
@@ -339,8 +358,39 @@ Scene parse_scene(const json& document, const std::string& name) {
       !scene.neural.enabled)
     top.fail("stimuli", "stimuli are sensed by neurons; they need driver.type \"neural\"");
   {
+    // Per neuron or class: the model and parameters that replace the
+    // circuit's, applied in key order (JSON objects are sorted, so "AVBL"
+    // comes after its class "AVB" and wins where both set a value).
+    Reader n = top.child("neurons");
+    scene.noise_mV = n.number("noise_mV", scene.noise_mV, 0.0, 100.0, "0..100 mV (standard deviation per neural step)");
+    Reader overrides = n.child("overrides");
+    for (const std::string& who : overrides.keys()) {
+      Reader o = overrides.child(who);
+      neural::NeuronOverride ov;
+      ov.neurons = who;
+      if (o.keys().empty())
+        overrides.fail(overrides.key_path(who),
+                       "sets nothing; allowed: model, capacitance_pF, leak_nS, rest_mV, on_mV, off_mV");
+      if (o.has("model"))
+        ov.model = o.choice("model", "graded", {"graded", "bistable"}) == "graded" ? neural::NeuronModel::graded
+                                                                                    : neural::NeuronModel::bistable;
+      ov.capacitance_pF = o.optional_number("capacitance_pF", 1e-3, 1e4, "1e-3..1e4 pF");
+      ov.leak_nS = o.optional_number("leak_nS", 0.0, 1e4, "0..1e4 nS");
+      ov.rest_mV = o.optional_number("rest_mV", -128.0, 127.0, "-128..127 mV");
+      ov.on_mV = o.optional_number("on_mV", -128.0, 127.0, "-128..127 mV");
+      ov.off_mV = o.optional_number("off_mV", -128.0, 127.0, "-128..127 mV");
+      o.finish();
+      scene.neuron_overrides.push_back(ov);
+    }
+    overrides.finish();
+    n.finish();
+    if ((!scene.neuron_overrides.empty() || scene.noise_mV > 0.0) && !scene.neural.enabled)
+      top.fail("neurons", "needs driver.type \"neural\"");
+  }
+  {
     Reader r = top.child("run");
     scene.run.duration = r.number("duration_s", scene.run.duration, 1e-6, 1e5, "1e-6..1e5 s");
+    scene.run.seed = r.integer("seed", scene.run.seed, 0, 2147483647);
     scene.run.trajectory_every = r.integer("trajectory_every", scene.run.trajectory_every, 1, 1000000);
     if (scene.neural.enabled) {
       const auto per_neural = static_cast<int>(std::llround(scene.neural.neural_dt / p.dt));

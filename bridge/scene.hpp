@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bridge/circuits.hpp"
 #include "bridge/stimuli.hpp"
 #include "physics/body.hpp"
 #include "physics/params.hpp"
@@ -27,6 +28,7 @@ class SceneError : public std::runtime_error {
 struct RunSettings {
   double duration = 4.0;      // s of simulated time
   int trajectory_every = 10;  // record every n-th physics step
+  int seed = 0;               // of the neurons' noise, the only random numbers a run uses
 };
 
 // driver.type "neural": a circuit on a neural backend, in closed loop.
@@ -61,6 +63,8 @@ struct Scene {
   RunSettings run;
   std::vector<TouchStimulus> touches;  // stimuli[] of type touch, harsh_touch and tap
   neural::Environment environment;     // stimuli[] of type chemical and temperature
+  std::vector<neural::NeuronOverride> neuron_overrides;  // neurons.overrides
+  double noise_mV = 0.0;                                  // neurons.noise_mV
   nlohmann::json resolved;  // the scene with every default filled in
 };
 

@@ -28,6 +28,11 @@ neural::Circuit scene_circuit(const Scene& scene) {
   } catch (const neural::NetworkError& e) {
     throw SceneError(scene.source + ": driver.ablate: " + e.what());
   }
+  try {
+    neural::override_neurons(circuit, scene.neuron_overrides);
+  } catch (const neural::NetworkError& e) {
+    throw SceneError(scene.source + ": neurons.overrides: " + e.what());
+  }
   // No sensory channel without a stimulus that drives it: the neurons stay
   // (they are part of the circuit), their input is not computed.
   const auto driven = driven_senses(scene);

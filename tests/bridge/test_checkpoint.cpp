@@ -31,13 +31,16 @@ fs::path temp(const std::string& name) {
 }
 
 // A short touch experiment: engine, loop, touch state and stimuli log all
-// carry across the checkpoint (the touch starts before it and ends after).
+// carry across the checkpoint (the touch starts before it and ends after),
+// and so do ASE's adapted level and the seeded noise.
 Scene touch_scene(const std::string& backend) {
   return parse_scene(nlohmann::json::parse(R"({
     "worm": {"rings": 13, "lying_on": "left"},
     "driver": {"type": "neural", "circuit": "motor-circuit", "backend": ")" + backend + R"("},
-    "stimuli": [{"type": "touch", "time_s": 0.05, "duration_s": 0.1, "position": 0.05, "force_uN": 2.0}],
-    "run": {"duration_s": 0.2, "trajectory_every": 5}})"),
+    "stimuli": [{"type": "touch", "time_s": 0.05, "duration_s": 0.1, "position": 0.05, "force_uN": 2.0},
+                {"type": "chemical", "at_mm": [1.0, 0.5], "sigma_mm": 0.5}],
+    "neurons": {"noise_mV": 2.0},
+    "run": {"duration_s": 0.2, "trajectory_every": 5, "seed": 7}})"),
                      "touch.json");
 }
 

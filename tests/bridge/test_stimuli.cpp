@@ -288,6 +288,69 @@ TEST(Scene, ChemicalAndTemperatureStimuliParse) {
   EXPECT_NE(error(R"({"stimuli": [{"type": "chemical"}]})").find("stimuli are sensed by neurons"), std::string::npos);
 }
 
+TEST(Scene, NeuronOverridesApplyByClassThenName) {
+  const bridge::Scene s = bridge::parse_scene(nlohmann::json::parse(R"({
+      "driver": {"type": "neural"},
+      "neurons": {"overrides": {"DB": {"model": "graded", "rest_mV": -40},
+                                "DB_u3": {"rest_mV": -50},
+                                "AVB": {"leak_nS": 0.5, "capacitance_pF": 4}}}})"),
+                                              "t.json");
+  const Circuit c = bridge::scene_circuit(s);
+  const auto& neurons = c.network.neurons;
+  const auto get = [&](const char* name) { return neurons[static_cast<std::size_t>(c.network.find(name))]; };
+  EXPECT_EQ(get("DB_u1").model, neural::NeuronModel::graded);
+  EXPECT_EQ(get("DB_u1").rest_mV, -40.0);
+  EXPECT_EQ(get("DB_u3").model, neural::NeuronModel::graded);
+  EXPECT_EQ(get("DB_u3").rest_mV, -50.0) << "the name, sorted after its class, wins";
+  EXPECT_EQ(get("VB_u1").model, neural::NeuronModel::bistable) << "other classes keep theirs";
+  EXPECT_EQ(get("AVB").leak_nS, 0.5);
+  EXPECT_EQ(get("AVB").capacitance_pF, 4.0);
+  EXPECT_EQ(get("AVA").leak_nS, 0.5) << "AVA keeps its own (5 pF x 0.1 nS/pF)";
+
+  const auto error = [](const char* text) {
+    try {
+      bridge::scene_circuit(bridge::parse_scene(nlohmann::json::parse(text), "t.json"));
+    } catch (const bridge::SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"XYZ": {"rest_mV": 0}}}})")
+                .find("t.json: neurons.overrides: 'XYZ' names no neuron"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {}}}})")
+                .find("neurons.overrides.AVB: sets nothing"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"model": "spiking"}}}})")
+                .find("neurons.overrides.AVB.model: 'spiking' is not allowed; allowed: graded, bistable"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"rest_mV": 300}}}})")
+                .find("neurons.overrides.AVB.rest_mV: 300 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"neurons": {"noise_mV": 1}})").find("t.json: neurons: needs driver.type \"neural\""),
+            std::string::npos);
+}
+
+// The noise is a pure function of (seed, step, neuron): standard normal,
+// reproducible, and different for another seed, step or neuron.
+TEST(Noise, SamplesAreStandardNormalAndReproducible) {
+  double sum = 0, sum2 = 0, beyond2 = 0;
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double x = neural::noise_sample(3, static_cast<std::uint64_t>(i / 100), static_cast<std::uint64_t>(i % 100));
+    sum += x;
+    sum2 += x * x;
+    beyond2 += std::abs(x) > 2.0;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.015);
+  EXPECT_NEAR(beyond2 / n, 0.0455, 0.003);  // P(|x| > 2) of a standard normal
+  EXPECT_EQ(neural::noise_sample(3, 10, 4), neural::noise_sample(3, 10, 4));
+  EXPECT_NE(neural::noise_sample(3, 10, 4), neural::noise_sample(4, 10, 4));
+  EXPECT_NE(neural::noise_sample(3, 10, 4), neural::noise_sample(3, 11, 4));
+  EXPECT_NE(neural::noise_sample(3, 10, 4), neural::noise_sample(3, 10, 5));
+}
+
 // Only the senses a stimulus drives get a channel.
 TEST(ExplainScene, ListsTheSensesTheStimuliDrive) {
   const auto lines = bridge::explain_scene(bridge::parse_scene(nlohmann::json::parse(R"({

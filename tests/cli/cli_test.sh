@@ -118,5 +118,13 @@ check "resume without --out needs a .checkpoint name" "[ \$? -eq 2 ] && grep -qF
 "$bin" run "$data/neural-short.json" --out "$work/cp-tr" --backend rtl -q --trace "$work/z.fst" --checkpoint-every 0.01 2>"$work/stderr"
 check "--trace with --checkpoint-every is refused" "[ \$? -eq 2 ] && grep -qF 'cannot be resumed' '$work/stderr'"
 
+# Seeded noise: the same seed gives the same bytes, another seed other ones.
+"$bin" run "$data/neural-noise.json" --out "$work/noise1" -q
+"$bin" run "$data/neural-noise.json" --out "$work/noise1b" -q
+sed 's/"seed": 1/"seed": 2/' "$data/neural-noise.json" > "$work/neural-noise2.json"
+"$bin" run "$work/neural-noise2.json" --out "$work/noise2" -q
+check "the same seed gives identical neurons.csv" "cmp -s '$work/noise1/neurons.csv' '$work/noise1b/neurons.csv'"
+check "another seed gives other neurons.csv" "! cmp -s '$work/noise1/neurons.csv' '$work/noise2/neurons.csv'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
