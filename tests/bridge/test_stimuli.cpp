@@ -239,6 +239,18 @@ TEST(Senses, LevelsFollowTheirDefinitionsAtTheNose) {
   EXPECT_GT(neural::level(loop.senses(), neural::Sense::warmth), 0.0) << "warming above the preferred temperature";
 }
 
+// The error a scene text gets from parsing it and building its circuit
+// must contain `fragment`.
+void expect_scene_error(const char* text, const std::string& fragment) {
+  std::string what = "no error";
+  try {
+    bridge::scene_circuit(bridge::parse_scene(nlohmann::json::parse(text), "t.json"));
+  } catch (const bridge::SceneError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find(fragment), std::string::npos) << what;
+}
+
 TEST(Scene, ChemicalAndTemperatureStimuliParse) {
   const bridge::Scene s = bridge::parse_scene(nlohmann::json::parse(R"({
       "driver": {"type": "neural", "senses": {"attractant_mV_per_mM": 50}},
@@ -263,29 +275,12 @@ TEST(Scene, ChemicalAndTemperatureStimuliParse) {
   EXPECT_EQ(s.resolved["stimuli"][4]["duration_s"], 0.2);
   EXPECT_FALSE(s.resolved["stimuli"][4].contains("position")) << "a tap has no position";
 
-  const auto error = [](const char* text) {
-    try {
-      bridge::parse_scene(nlohmann::json::parse(text), "t.json");
-    } catch (const bridge::SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "chemical", "kind": "food"}]})")
-                .find("t.json: stimuli[0].kind: 'food' is not allowed; allowed: attractant, repellent"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "temperature"}, {"type": "temperature"}]})")
-                .find("stimuli[1].type: a scene has at most one temperature field"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "chemical", "at_mm": [1]}]})")
-                .find("stimuli[0].at_mm: must be an array of two numbers"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "tap", "position": 0.5}]})")
-                .find("stimuli[0].position: unknown key"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "neural", "senses": {"smell": 1}}})").find("driver.senses.smell: unknown key"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"stimuli": [{"type": "chemical"}]})").find("stimuli are sensed by neurons"), std::string::npos);
+  expect_scene_error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "chemical", "kind": "food"}]})", "t.json: stimuli[0].kind: 'food' is not allowed; allowed: attractant, repellent");
+  expect_scene_error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "temperature"}, {"type": "temperature"}]})", "stimuli[1].type: a scene has at most one temperature field");
+  expect_scene_error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "chemical", "at_mm": [1]}]})", "stimuli[0].at_mm: must be an array of two numbers");
+  expect_scene_error(R"({"driver": {"type": "neural"}, "stimuli": [{"type": "tap", "position": 0.5}]})", "stimuli[0].position: unknown key");
+  expect_scene_error(R"({"driver": {"type": "neural", "senses": {"smell": 1}}})", "driver.senses.smell: unknown key");
+  expect_scene_error(R"({"stimuli": [{"type": "chemical"}]})", "stimuli are sensed by neurons");
 }
 
 TEST(Scene, NeuronOverridesApplyByClassThenName) {
@@ -307,28 +302,11 @@ TEST(Scene, NeuronOverridesApplyByClassThenName) {
   EXPECT_EQ(get("AVB").capacitance_pF, 4.0);
   EXPECT_EQ(get("AVA").leak_nS, 0.5) << "AVA keeps its own (5 pF x 0.1 nS/pF)";
 
-  const auto error = [](const char* text) {
-    try {
-      bridge::scene_circuit(bridge::parse_scene(nlohmann::json::parse(text), "t.json"));
-    } catch (const bridge::SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"XYZ": {"rest_mV": 0}}}})")
-                .find("t.json: neurons.overrides: 'XYZ' names no neuron"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {}}}})")
-                .find("neurons.overrides.AVB: sets nothing"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"model": "spiking"}}}})")
-                .find("neurons.overrides.AVB.model: 'spiking' is not allowed; allowed: graded, bistable"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"rest_mV": 300}}}})")
-                .find("neurons.overrides.AVB.rest_mV: 300 is out of range"),
-            std::string::npos);
-  EXPECT_NE(error(R"({"neurons": {"noise_mV": 1}})").find("t.json: neurons: needs driver.type \"neural\""),
-            std::string::npos);
+  expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"XYZ": {"rest_mV": 0}}}})", "t.json: neurons.overrides: 'XYZ' names no neuron");
+  expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {}}}})", "neurons.overrides.AVB: sets nothing");
+  expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"model": "spiking"}}}})", "neurons.overrides.AVB.model: 'spiking' is not allowed; allowed: graded, bistable");
+  expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"rest_mV": 300}}}})", "neurons.overrides.AVB.rest_mV: 300 is out of range");
+  expect_scene_error(R"({"neurons": {"noise_mV": 1}})", "t.json: neurons: needs driver.type \"neural\"");
 }
 
 // The noise is a pure function of (seed, step, neuron): standard normal,
