@@ -1,5 +1,5 @@
 # Scene loading and the run loop (sine driver, or a circuit in closed loop).
-add_library(lockworm_bridge STATIC scene.cpp scene_model.cpp stimuli.cpp wcon.cpp checkpoint.cpp run.cpp)
+add_library(lockworm_bridge STATIC scene.cpp scene_model.cpp obstacles.cpp stimuli.cpp wcon.cpp checkpoint.cpp run.cpp)
 target_include_directories(lockworm_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lockworm_bridge PUBLIC lockworm_physics nlohmann_json::nlohmann_json
                       PRIVATE lockworm_neural lockworm_rtl lockworm_warnings)

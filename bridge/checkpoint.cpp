@@ -35,6 +35,7 @@ nlohmann::json to_json(const physics::State& s) {
           {"time", s.time},
           {"step", s.step},
           {"contact_nodes", s.contact_nodes},
+          {"contact_surfaces", s.contact_surfaces},
           {"contact_impulse", vec(s.contact_impulse)},
           {"free_motion_guess", vec(s.free_motion_guess)},
           {"linear_iterations", s.linear_iterations},
@@ -50,6 +51,7 @@ physics::State state_from_json(const nlohmann::json& j, int node_count, const st
   s.time = j.at("time").get<double>();
   s.step = j.at("step").get<std::int64_t>();
   s.contact_nodes = j.at("contact_nodes").get<std::vector<int>>();
+  s.contact_surfaces = j.at("contact_surfaces").get<std::vector<int>>();
   s.contact_impulse = vec_from(j.at("contact_impulse"));
   s.free_motion_guess = vec_from(j.at("free_motion_guess"));
   s.linear_iterations = j.at("linear_iterations").get<int>();
@@ -59,8 +61,9 @@ physics::State state_from_json(const nlohmann::json& j, int node_count, const st
   if (s.x.size() != dofs || s.v.size() != dofs)
     throw CheckpointError(what + ": the body has " + std::to_string(s.x.size() / 3) + " nodes; the scene's has " +
                           std::to_string(node_count));
-  if (s.contact_impulse.size() != 3 * static_cast<Eigen::Index>(s.contact_nodes.size()))
-    throw CheckpointError(what + ": contact impulses do not match the contact nodes");
+  if (s.contact_impulse.size() != 3 * static_cast<Eigen::Index>(s.contact_nodes.size()) ||
+      s.contact_surfaces.size() != s.contact_nodes.size())
+    throw CheckpointError(what + ": contact impulses or surfaces do not match the contact nodes");
   for (int n : s.contact_nodes)
     if (n < 0 || n >= node_count) throw CheckpointError(what + ": contact node " + std::to_string(n) + " out of range");
   return s;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "bridge/obstacles.hpp"
+
 namespace lockworm::bridge {
 
 namespace {
@@ -400,12 +402,15 @@ Scene parse_scene(const json& document, const std::string& name) {
     }
     r.finish();
   }
+  // Pillars and walls (bridge/obstacles.cpp).
+  p.obstacles = parse_obstacles(top.find("obstacles"), name, scene.resolved["obstacles"]);
   top.finish();
   try {
     physics::validate(p);
   } catch (const std::invalid_argument& e) {
     throw SceneError(name + ": " + e.what());
   }
+  check_start_clear_of_obstacles(scene);
   return scene;
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "bridge/network.hpp"
+#include "bridge/obstacles.hpp"
 #include "hls/lw_host_port.hpp"
 #include "physics/model.hpp"
 
@@ -91,6 +92,7 @@ std::vector<std::string> explain_scene(const Scene& scene) {
   else s << "none (no floor)";
   line("floor contact", s);
   s.str("");
+  for (const std::string& obstacle_line : explain_obstacles(p)) out.push_back(obstacle_line);
   if (p.drag_normal > 0.0 || p.drag_tangential > 0.0)
     s << "resistive force, normal " << p.drag_normal << " Pa s, tangential " << p.drag_tangential << " Pa s";
   else s << "none";

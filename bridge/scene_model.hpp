@@ -1,9 +1,9 @@
 // What a scene compiles into, and nothing more: the circuit it names (minus
 // its ablations), and the list of model components a run of it contains,
 // which `lockworm check --explain` prints. A component the scene does not
-// name is not built: no contact solve without a floor, no drag term without
-// a medium that has drag, no neural engine for the sine driver, no sensory
-// channel without a stimulus that drives it.
+// name is not built: no contact solve without a floor or obstacles, no drag
+// term without a medium that has drag, no neural engine for the sine driver,
+// no sensory channel without a stimulus that drives it.
 #pragma once
 
 #include <array>

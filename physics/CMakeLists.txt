@@ -2,6 +2,7 @@
 # so that a change to one does not recompile the others.
 add_library(lockworm_physics STATIC
   params.cpp
+  obstacles.cpp
   body.cpp
   springs.cpp
   fem.cpp

@@ -51,8 +51,8 @@ struct NcpResult {
 };
 
 // Projected Gauss-Seidel over the contact points, started from warm_start
-// (the previous step's impulses for the same nodes; zeros when new). An empty
-// or wrongly sized warm_start starts from zero.
+// (the previous step's impulses for the same (node, surface) pairs; zeros
+// when new). An empty or wrongly sized warm_start starts from zero.
 // Per contact, the normal part (a scalar LCP) and the tangential part (the
 // maximum-dissipation ellipse problem, a 2D trust-region subproblem) are each
 // solved exactly given the other; see contact.cpp. Contacts whose W_nn is

@@ -35,23 +35,52 @@ Vec3 world_impulse(const ContactPoint& c, const VecX& impulse, std::size_t k) {
   return c.frame.transpose() * impulse.segment<3>(3 * static_cast<Eigen::Index>(k));
 }
 
+// The node each point's dofs come from as a slot among the distinct contact
+// nodes (first appearance order). A node touching two surfaces at once, the
+// floor and a pillar, has two points on the same dofs. Returns true when
+// every point has a node of its own.
+bool distinct_nodes(const std::vector<ContactPoint>& points, ContactOperatorWork& work) {
+  int max_node = -1;
+  for (const ContactPoint& c : points) max_node = std::max(max_node, c.node);
+  work.slot_of_node.assign(static_cast<std::size_t>(max_node + 1), -1);
+  work.nodes.clear();
+  work.point_slot.resize(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    int& slot = work.slot_of_node[static_cast<std::size_t>(points[k].node)];
+    if (slot < 0) {
+      slot = static_cast<int>(work.nodes.size());
+      work.nodes.push_back(points[k].node);
+    }
+    work.point_slot[k] = slot;
+  }
+  return work.nodes.size() == points.size();
+}
+
 }  // namespace
 
 void delassus_operator(SparseLdlt& a, const std::vector<ContactPoint>& points, ContactOperatorWork& work,
                        Eigen::MatrixXd& w) {
   const std::size_t m = points.size();
-  work.dofs.resize(3 * m);
-  for (std::size_t k = 0; k < m; ++k)
-    for (int d = 0; d < 3; ++d) work.dofs[3 * k + static_cast<std::size_t>(d)] = 3 * points[k].node + d;
-  // (A^-1) on the contact dofs, then into the contact frames block by block
-  // in place: block (a, b), a <= b, is read once and both (a, b) and its
-  // mirror written, so W stays exactly symmetric.
-  a.inverse_submatrix(work.dofs, w);
+  // inverse_submatrix takes each dof once: with shared nodes, the block of
+  // A^-1 on the distinct nodes is read first and each point's rows taken
+  // from its node's.
+  const bool distinct = distinct_nodes(points, work);
+  work.dofs.resize(3 * work.nodes.size());
+  for (std::size_t k = 0; k < work.nodes.size(); ++k)
+    for (int d = 0; d < 3; ++d) work.dofs[3 * k + static_cast<std::size_t>(d)] = 3 * work.nodes[k] + d;
+  // (A^-1) on the contact dofs, then into the contact frames block by block;
+  // with distinct nodes in place: block (a, b), a <= b, is read once and both
+  // (a, b) and its mirror written, so W stays exactly symmetric.
+  Eigen::MatrixXd& inverse = distinct ? w : work.node_inverse;
+  a.inverse_submatrix(work.dofs, inverse);
+  if (!distinct) w.resize(3 * static_cast<Eigen::Index>(m), 3 * static_cast<Eigen::Index>(m));
   for (std::size_t i = 0; i < m; ++i) {
     const Eigen::Index bi = 3 * static_cast<Eigen::Index>(i);
+    const Eigen::Index si = 3 * static_cast<Eigen::Index>(work.point_slot[i]);
     for (std::size_t j = i; j < m; ++j) {
       const Eigen::Index bj = 3 * static_cast<Eigen::Index>(j);
-      const Mat3 g = w.block<3, 3>(bi, bj);
+      const Eigen::Index sj = 3 * static_cast<Eigen::Index>(work.point_slot[j]);
+      const Mat3 g = inverse.block<3, 3>(si, sj);
       Mat3 wij = points[i].frame * g * points[j].frame.transpose();
       if (j == i) {
         // F g F^T is symmetric only up to round-off; keep its upper half.
@@ -67,12 +96,18 @@ void delassus_operator(SparseLdlt& a, const std::vector<ContactPoint>& points, C
 void delassus_operator(const VecX& diagonal, const std::vector<ContactPoint>& points, Eigen::MatrixXd& w) {
   const Eigen::Index n = 3 * static_cast<Eigen::Index>(points.size());
   w.setZero(n, n);
+  // A^-1 couples only the dofs of one node: W has a block for each pair of
+  // points on the same node (the diagonal, and a node on two surfaces).
   for (std::size_t i = 0; i < points.size(); ++i) {
     const ContactPoint& c = points[i];
     Mat3 g = Mat3::Zero();
     g.diagonal() = diagonal.segment<3>(3 * c.node).cwiseInverse();
-    w.block<3, 3>(3 * static_cast<Eigen::Index>(i), 3 * static_cast<Eigen::Index>(i)) =
-        c.frame * g * c.frame.transpose();
+    for (std::size_t j = i; j < points.size(); ++j) {
+      if (points[j].node != c.node) continue;
+      const Mat3 wij = c.frame * g * points[j].frame.transpose();
+      w.block<3, 3>(3 * static_cast<Eigen::Index>(i), 3 * static_cast<Eigen::Index>(j)) = wij;
+      if (j != i) w.block<3, 3>(3 * static_cast<Eigen::Index>(j), 3 * static_cast<Eigen::Index>(i)) = wij.transpose();
+    }
   }
 }
 

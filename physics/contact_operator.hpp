@@ -30,14 +30,21 @@ Mat3 floor_frame(const Model& model, const std::vector<Vec3>& centres, int node_
 // allocate per step (beyond resizing W when the number of contacts changes).
 struct ContactOperatorWork {
   std::vector<int> dofs;
+  // Points sharing a node (a node on the floor and on a pillar): the
+  // distinct nodes, each point's slot among them, and A^-1 on their dofs.
+  std::vector<int> nodes;
+  std::vector<int> point_slot;
+  std::vector<int> slot_of_node;
+  Eigen::MatrixXd node_inverse;
   VecX rhs;
   VecX response;
 };
 
-// W for A given by its factorisation. Exactly symmetric.
+// W for A given by its factorisation. Exactly symmetric. Points may share a
+// node (then their blocks couple through that node's block of A^-1).
 void delassus_operator(SparseLdlt& a, const std::vector<ContactPoint>& points, ContactOperatorWork& work,
                        Eigen::MatrixXd& w);
-// W for a diagonal A (symplectic Euler: A = M, per dof): block diagonal.
+// W for a diagonal A (symplectic Euler: A = M, per dof): block diagonal per node.
 void delassus_operator(const VecX& diagonal, const std::vector<ContactPoint>& points, Eigen::MatrixXd& w);
 
 // dv += A^-1 J^T p, p in the contact frames (3m, blocks ordered as points).

@@ -3,10 +3,12 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "physics/contact.hpp"
 #include "physics/contact_operator.hpp"
 #include "physics/forces.hpp"
+#include "physics/obstacles.hpp"
 #include "physics/sparse_ldlt.hpp"
 
 namespace lockworm::physics {
@@ -113,13 +115,38 @@ struct Stepper::Workspace {
   VecX kv, rhs, dv;
   ContactProblem contact;
   ContactOperatorWork contact_work;
-  std::vector<int> warm_slot;  // per node: its index in last step's contact list, or -1
+  std::vector<int> warm_slot;  // per node: its first index in last step's contact list, or -1
+  std::vector<int> surfaces;        // per contact point: kFloorSurface or its obstacle
+  std::vector<int> near_obstacles;  // obstacles the body can reach this step
 };
 
 Stepper::Stepper(const Model& model) : model_(model), work_(std::make_unique<Workspace>()) {}
 Stepper::~Stepper() = default;
 
 namespace {
+
+// Obstacles that some node could come within the margin of by the end of
+// this step. A node's first-order end gap, gap + dt n.u, is at least the gap
+// of the box around all nodes minus dt max |u_xy| (obstacle normals are
+// horizontal), so an obstacle whose box gap exceeds that plus the margin
+// cannot produce a candidate and is skipped; the slack only absorbs
+// round-off.
+void select_near_obstacles(const std::vector<Obstacle>& obstacles, const VecX& x, const VecX& v, const VecX& dv,
+                           double dt, double margin, std::vector<int>& near) {
+  near.clear();
+  if (obstacles.empty()) return;
+  constexpr double kSlack = 1e-9;  // m
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  double reach = 0.0;
+  for (Eigen::Index i = 0; 3 * i < x.size(); ++i) {
+    lo = lo.cwiseMin(x.segment<3>(3 * i));
+    hi = hi.cwiseMax(x.segment<3>(3 * i));
+    reach = std::max(reach, (v.segment<2>(3 * i) + dv.segment<2>(3 * i)).norm());
+  }
+  reach *= dt;
+  for (std::size_t k = 0; k < obstacles.size(); ++k)
+    if (box_gap_lower_bound(obstacles[k], lo, hi) <= reach + margin + kSlack) near.push_back(static_cast<int>(k));
+}
 
 void check_state(const Model& model, const State& s) {
   const ModelParams& p = model.params();
@@ -192,16 +219,39 @@ void Stepper::step(State& s) {
     }
   }
 
-  // Contact with the floor for the nodes whose free motion ends below it.
+  // Contacts: each node whose free motion ends below the floor, or inside an
+  // obstacle or within obstacle_margin of it, against each such surface,
+  // node by node and per node the floor first, then the obstacles in index
+  // order (the warm start relies on it). The end of the free motion is
+  // judged to first order, as the NCP's Signorini condition is: gap + dt u_n,
+  // with the normal at the start. The margin is there because the free
+  // motion does not show where the other contacts' impulses will push a
+  // node: a worm pressed against a pillar at one node drives its neighbours
+  // into it (measured: 0.2 to 2 um per step without a margin). A candidate
+  // that stays clear gets exactly zero impulse and changes nothing.
   ContactProblem& contact = w.contact;
   contact.dt = dt;
   contact.points.clear();
-  if (p.floor) {
-    const std::vector<Vec3> centres = m.is_worm() ? ring_centres(m, s.x) : std::vector<Vec3>{};
+  w.surfaces.clear();
+  if (p.floor || !p.obstacles.empty()) {
+    const std::vector<Vec3> centres = p.floor && m.is_worm() ? ring_centres(m, s.x) : std::vector<Vec3>{};
+    select_near_obstacles(p.obstacles, s.x, s.v, dv, dt, p.obstacle_margin, w.near_obstacles);
     for (int i = 0; i < m.node_count(); ++i) {
-      const double gap = s.x[3 * i + 2] - p.floor_height;
-      if (gap + dt * (s.v[3 * i + 2] + dv[3 * i + 2]) < 0.0)
-        contact.points.push_back({i, floor_frame(m, centres, i), gap, p.mu_along, p.mu_across});
+      if (p.floor) {
+        const double gap = s.x[3 * i + 2] - p.floor_height;
+        if (gap + dt * (s.v[3 * i + 2] + dv[3 * i + 2]) < 0.0) {
+          contact.points.push_back({i, floor_frame(m, centres, i), gap, p.mu_along, p.mu_across});
+          w.surfaces.push_back(kFloorSurface);
+        }
+      }
+      for (const int k : w.near_obstacles) {
+        const Obstacle& o = p.obstacles[static_cast<std::size_t>(k)];
+        const SurfaceDistance d = surface_distance(o, node(s.x, i));
+        if (d.gap + dt * d.normal.dot(node(s.v, i) + node(dv, i)) < p.obstacle_margin) {
+          contact.points.push_back({i, obstacle_frame(d.normal), d.gap, o.mu, o.mu});
+          w.surfaces.push_back(k);
+        }
+      }
     }
   }
   const int mc = static_cast<int>(contact.points.size());
@@ -222,13 +272,24 @@ void Stepper::step(State& s) {
       const ContactPoint& ci = contact.points[static_cast<std::size_t>(i)];
       contact.free_velocity.segment<3>(3 * i) = ci.frame * (node(s.v, ci.node) + node(dv, ci.node));
     }
-    // Warm start from last step's impulses on the same nodes.
+    // Warm start from last step's impulse on the same (node, surface) pair.
+    // Last step's pairs are grouped by node, so the slot of a node's first
+    // pair leads to all of its pairs. A state without surfaces (built by
+    // hand) counts every stored impulse as a floor contact.
+    const bool keyed = s.contact_surfaces.size() == s.contact_nodes.size();
+    const int stored = static_cast<int>(s.contact_nodes.size());
     w.warm_slot.assign(static_cast<std::size_t>(m.node_count()), -1);
-    for (std::size_t k = 0; k < s.contact_nodes.size(); ++k) w.warm_slot[static_cast<std::size_t>(s.contact_nodes[k])] = static_cast<int>(k);
+    for (int k = stored - 1; k >= 0; --k) w.warm_slot[static_cast<std::size_t>(s.contact_nodes[static_cast<std::size_t>(k)])] = k;
     VecX warm = VecX::Zero(3 * mc);
     for (int i = 0; i < mc; ++i) {
-      const int k = w.warm_slot[static_cast<std::size_t>(contact.points[static_cast<std::size_t>(i)].node)];
-      if (k >= 0) warm.segment<3>(3 * i) = s.contact_impulse.segment<3>(3 * k);
+      const int node_id = contact.points[static_cast<std::size_t>(i)].node;
+      const int surface = w.surfaces[static_cast<std::size_t>(i)];
+      for (int k = w.warm_slot[static_cast<std::size_t>(node_id)];
+           k >= 0 && k < stored && s.contact_nodes[static_cast<std::size_t>(k)] == node_id; ++k) {
+        if ((keyed ? s.contact_surfaces[static_cast<std::size_t>(k)] : kFloorSurface) != surface) continue;
+        warm.segment<3>(3 * i) = s.contact_impulse.segment<3>(3 * k);
+        break;
+      }
     }
     NcpSettings settings;
     settings.max_iterations = p.contact_iterations;
@@ -248,6 +309,7 @@ void Stepper::step(State& s) {
     s.contact_converged = true;
   }
   s.contact_nodes = std::move(nodes);
+  s.contact_surfaces = w.surfaces;
   s.contact_impulse = std::move(impulse);
 
   s.v += dv;

@@ -6,7 +6,8 @@
 //    Cholesky factorisation (SuiteSparse CHOLMOD);
 //  - semi-implicit (symplectic) Euler: M dv = dt f(x, v), then x += dt v.
 // Then contact: the Delassus operator W = J A^-1 J^T of the step's matrix A
-// for the nodes about to touch the floor, the NCP for the impulses p, and
+// for the nodes about to touch the floor or an obstacle (one contact per
+// node and surface), the NCP for the impulses p, and
 // v += A^-1 J^T p, x += dt v (contact_operator.hpp; both implicit
 // integrators take A^-1 from one CHOLMOD factorisation there).
 #pragma once

@@ -15,6 +15,9 @@
 
 namespace lockworm::physics {
 
+// State::contact_surfaces of a floor contact; obstacles count from 0.
+constexpr int kFloorSurface = -1;
+
 struct State {
   VecX x;          // node positions, 3 x nodes (m)
   VecX v;          // node velocities (m/s)
@@ -22,9 +25,14 @@ struct State {
   double time = 0.0;
   std::int64_t step = 0;
 
-  // Contact impulses of the last step, per node, in that node's contact frame
-  // (n, t1, t2): the warm start of the next contact solve.
+  // Contact impulses of the last step, one per (node, surface) pair, in that
+  // contact's frame (n, t1, t2): the warm start of the next contact solve.
+  // contact_surfaces[k] is kFloorSurface or the index into
+  // ModelParams::obstacles of contact k's surface (a node can touch the
+  // floor and a pillar at once). Ordered by node, then surface as generated
+  // (floor first, obstacles in index order); the warm start relies on that.
   std::vector<int> contact_nodes;
+  std::vector<int> contact_surfaces;
   VecX contact_impulse;
   // The last free-motion velocity change: CG's starting guess for the next
   // step. Kept in the state, not the stepper, so that a state restored from

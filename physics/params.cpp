@@ -68,6 +68,8 @@ void validate(const ModelParams& p) {
   require(std::isfinite(p.floor_height), "floor_height", p.floor_height, "finite");
   require(std::isfinite(p.mu_along) && p.mu_along >= 0.0, "mu_along", p.mu_along, ">= 0");
   require(std::isfinite(p.mu_across) && p.mu_across >= 0.0, "mu_across", p.mu_across, ">= 0");
+  validate_obstacles(p.obstacles);
+  require(std::isfinite(p.obstacle_margin) && p.obstacle_margin >= 0.0, "obstacle_margin", p.obstacle_margin, ">= 0 m");
   require(std::isfinite(p.drag_tangential) && p.drag_tangential >= 0.0, "drag_tangential", p.drag_tangential, ">= 0");
   require(std::isfinite(p.drag_normal) && p.drag_normal >= 0.0, "drag_normal", p.drag_normal, ">= 0");
   require(p.contact_iterations >= 1, "contact_iterations", p.contact_iterations, ">= 1");

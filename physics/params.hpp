@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "physics/fem.hpp"
+#include "physics/obstacles.hpp"
 #include "physics/types.hpp"
 
 namespace lockworm::physics {
@@ -64,6 +65,13 @@ struct ModelParams {
   double floor_height = 0.0;
   double mu_along = 0.7;          // Coulomb friction along the body axis
   double mu_across = 0.7;         // and across it (anisotropic when they differ)
+  // Pillars and walls, in the contact stage with the floor (obstacles.hpp).
+  // Their indices identify them in State::contact_surfaces.
+  std::vector<Obstacle> obstacles;
+  // A node within this distance of an obstacle at the end of its free motion
+  // is a contact candidate (integrator.cpp says why). The floor has none, so
+  // floor scenes keep their contacts.
+  double obstacle_margin = 5.0e-6;  // m
   // Resistive-force drag of the medium (Gray & Hancock 1955; Lighthill):
   // per unit body length, f = -(c_t t t^T + c_n (I - t t^T)) v, t the body
   // axis. Zero when the medium has none (air, dry plate).

@@ -16,6 +16,7 @@ lockworm_test(test_gait      SOURCES physics/test_gait.cpp      LIBS lockworm_ph
 lockworm_test(test_body      SOURCES physics/test_body.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_dynamics  SOURCES physics/test_dynamics.cpp  LIBS lockworm_physics LABELS unit)
 lockworm_test(test_drag      SOURCES physics/test_drag.cpp      LIBS lockworm_physics LABELS unit)
+lockworm_test(test_obstacles SOURCES physics/test_obstacles.cpp LIBS lockworm_physics LABELS unit)
 lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_physics LABELS system)
 
 # The command-line program end to end (also under the sanitizers).
@@ -50,6 +51,7 @@ lockworm_test(test_closed_loop SOURCES neural/test_closed_loop.cpp LIBS lockworm
 # end to end with their measured effect (system).
 lockworm_test(test_stimuli SOURCES bridge/test_stimuli.cpp bridge/test_wcon.cpp LIBS lockworm_bridge lockworm_neural LABELS unit)
 lockworm_test(test_checkpoint SOURCES bridge/test_checkpoint.cpp LIBS lockworm_bridge lockworm_neural LABELS unit)
+lockworm_test(test_obstacle_scene SOURCES bridge/test_obstacle_scene.cpp LIBS lockworm_bridge LABELS unit)
 lockworm_test(test_experiments SOURCES bridge/test_experiments.cpp bridge/test_sensory_experiments.cpp
               LIBS lockworm_bridge LABELS system)
 target_compile_definitions(test_experiments PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

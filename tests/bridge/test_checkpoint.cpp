@@ -3,6 +3,7 @@
 // never stopped; the reference is that uninterrupted run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -98,6 +99,34 @@ TEST(Checkpoint, ResumedNeuralRunIsByteIdenticalOnFloat) { check_resume(touch_sc
 TEST(Checkpoint, ResumedSineRunIsByteIdenticalWithCg) { check_resume(sine_scene("implicit-euler-cg"), "cg"); }
 TEST(Checkpoint, ResumedSineRunIsByteIdenticalWithCholmod) {
   check_resume(sine_scene("implicit-euler-cholmod"), "cholmod");
+}
+
+// Obstacles: warm starts are keyed by (node, surface), so the surfaces of
+// the last step's contacts are state as well. Two walls 40 um either side of
+// the straight body (28 um half-width) are touched as soon as it bends.
+TEST(Checkpoint, ResumedRunBetweenWallsIsByteIdentical) {
+  const Scene scene = parse_scene(nlohmann::json::parse(R"({
+    "worm": {"rings": 13, "lying_on": "left"},
+    "driver": {"type": "neural", "circuit": "motor-circuit", "backend": "hls"},
+    "obstacles": [{"type": "wall", "x_mm": 0, "y_mm": -0.04, "normal": [0, 1], "mu": 0.2},
+                  {"type": "wall", "x_mm": 0, "y_mm": 0.04, "normal": [0, -1], "mu": 0.2}],
+    "run": {"duration_s": 0.2, "trajectory_every": 5}})"),
+                                  "walls.json");
+  // The stop at the second checkpoint must hold wall contacts.
+  const fs::path probe = temp("walls-probe");
+  RunOptions options;
+  options.checkpoint_every = 0.04;
+  int written = 0;
+  options.on_checkpoint = [&](const fs::path&) {
+    if (++written == 2) throw Stop{};
+  };
+  EXPECT_THROW(run_scene(scene, probe, options), Stop);
+  const nlohmann::json saved = nlohmann::json::from_cbor(bytes(checkpoint_path(probe)));
+  const auto surfaces = saved["state"]["contact_surfaces"].get<std::vector<int>>();
+  EXPECT_TRUE(std::any_of(surfaces.begin(), surfaces.end(), [](int s) { return s >= 0; }))
+      << "no wall contact at the checkpoint: the test would not test the surfaces";
+  fs::remove(checkpoint_path(probe));
+  check_resume(scene, "walls");
 }
 
 // Checkpointing itself must not change the run.

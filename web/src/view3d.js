@@ -6,7 +6,9 @@ import {
   BufferGeometry,
   CircleGeometry,
   Color,
+  CylinderGeometry,
   DirectionalLight,
+  DoubleSide,
   GridHelper,
   HemisphereLight,
   Line,
@@ -47,6 +49,7 @@ export class WormView {
     this.addPlate();
     this.addTrack();
     this.addStimulusSources();
+    this.addObstacles();
 
     this.tube = new WormTube(report.body, report.muscles);
     this.wormMaterial = new MeshPhongMaterial({ vertexColors: true, shininess: 40, specular: 0x303030 });
@@ -94,6 +97,8 @@ export class WormView {
     );
     plate.position.set(centreX, centreY, 0);
     this.scene.add(plate);
+    this.plateSize = size;
+    this.plateCentre = [centreX, centreY];
     // Grid lines every 0.1 body length and bold every body length (ten times
     // coarser on a plate more than 40 body lengths wide).
     const cell = gridStep(size, body.lengthMm);
@@ -134,6 +139,35 @@ export class WormView {
       disc.position.set(s.x, s.y, 0.003 * this.report.body.lengthMm);
       this.scene.add(disc);
       this.sources.push({ stimulus: s, disc });
+    }
+  }
+
+  // The scene's pillars and walls (docs/scene.md) to scale, in the positions'
+  // frame (relative to body.origin). They are infinitely tall in the physics;
+  // drawn a tenth of a body length high (a microfluidic chamber's depth),
+  // they stand just above the 0.08 mm thick worm without hiding it.
+  addObstacles() {
+    const obstacles = this.report.scene?.obstacles || [];
+    const [ox, oy] = this.report.body.origin;
+    const height = 0.1 * this.report.body.lengthMm;
+    const pillarMaterial = new MeshPhongMaterial({ color: 0x8e9aa6 });
+    const wallMaterial = new MeshPhongMaterial({ color: 0x8e9aa6, side: DoubleSide, transparent: true, opacity: 0.6 });
+    for (const o of obstacles) {
+      if (o.type === 'pillar') {
+        const pillar = new Mesh(new CylinderGeometry(o.radius_mm, o.radius_mm, height, 32), pillarMaterial);
+        pillar.rotation.x = Math.PI / 2;  // three's cylinders stand along y
+        pillar.position.set(o.x_mm - ox, o.y_mm - oy, height / 2);
+        this.scene.add(pillar);
+      } else if (o.type === 'wall') {
+        // A plate-wide panel through the wall's point: stood up (its normal
+        // then -y), then turned about z so that the normal is (nx, ny).
+        const wall = new Mesh(new PlaneGeometry(this.plateSize, height), wallMaterial);
+        wall.rotation.order = 'ZYX';
+        wall.rotation.x = Math.PI / 2;
+        wall.rotation.z = Math.atan2(o.normal[0], -o.normal[1]);
+        wall.position.set(o.x_mm - ox, o.y_mm - oy, height / 2);
+        this.scene.add(wall);
+      }
     }
   }
 
