@@ -1,6 +1,6 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo test sanitize bench clean
+.PHONY: all deps build demo test sanitize bench stability tradeoffs clean
 
 DEMO_SCENE ?= scenes/seed-crawl.json
 DEMO_OUT   ?= build/demo
@@ -31,6 +31,16 @@ sanitize: deps
 
 bench: build
 	build/bin/lockworm-bench
+
+# The whole stability matrix (tests/stability, labels stability-fast and
+# stability-full; `make test` runs only the fast part): about 10 minutes.
+stability: build
+	ctest --preset stability
+
+# The speed/accuracy study: rewrites docs/tradeoffs.csv, docs/tradeoffs.svg
+# and the measured section of docs/tradeoffs.md (about 15 minutes).
+tradeoffs: build
+	build/bin/lockworm bench tradeoffs
 
 clean:
 	rm -rf build

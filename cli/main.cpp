@@ -5,6 +5,7 @@
 //   lockworm resume DIR.checkpoint [--out DIR] [--quiet] [--checkpoint-every T]
 //   lockworm check SCENE.json [--explain]
 //   lockworm report DIR        (rebuilds DIR/report.html from the run's files)
+//   lockworm bench tradeoffs [--quick] [--scene F] [--duration S] [--csv F] [--svg F] [--md F]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "bridge/scene_model.hpp"
 #include "physics/model.hpp"
 #include "report/report.hpp"
+#include "study/bench_command.hpp"
 
 namespace {
 
@@ -106,9 +108,12 @@ int main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand("report", "Rebuild DIR/report.html, the browser report, from a run's files");
   report->add_option("dir", report_dir, "Output folder of lockworm run")->required()->check(CLI::ExistingDirectory);
 
+  const auto bench = lockworm::study::add_bench_command(app);  // study/bench_command.cpp
+
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (*bench->bench) return lockworm::study::run_bench_command(*bench);
     if (*check) {
       const auto scene = lockworm::bridge::load_scene(check_file);
       const auto model = lockworm::physics::Model::worm(scene.physics);
@@ -168,6 +173,9 @@ int main(int argc, char** argv) {
     std::cerr << "lockworm: error: " << e.what() << '\n';
     return 2;
   } catch (const lockworm::report::ReportError& e) {
+    std::cerr << "lockworm: error: " << e.what() << '\n';
+    return 2;
+  } catch (const lockworm::study::StudyError& e) {
     std::cerr << "lockworm: error: " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {

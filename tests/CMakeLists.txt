@@ -59,3 +59,7 @@ target_compile_definitions(test_experiments PRIVATE LOCKWORM_SCENES_DIR="${PROJE
 # The browser report: its data encoding (unit), a real page in headless
 # Chromium and the size budget (system).
 add_subdirectory(report)
+
+# Stability at the extremes: the matrix over dt, stiffness, damping,
+# friction, gain, resolution and the neural extremes (tests/stability).
+add_subdirectory(stability)

@@ -1,0 +1,173 @@
+// Stability of the closed loop at the neural extremes (issue 7): sensory
+// inputs saturated for long stretches, muscle gain from 0 to 10x, an empty
+// circuit (every neuron ablated). The body is the physiological preset lying
+// on its left side, as in scenes/crawl-neural.json. Checks, independent of
+// the stepper's divergence guard: the state stays finite, no node sinks
+// below the floor beyond tolerance, the energy of the second half of the run
+// does not exceed that of the first by more than a factor (a periodic or
+// quiet loop keeps it near 1) or, without any activation, never exceeds its
+// start (a passive body only dissipates); and rtl and hls stay bit-identical
+// under saturation (their clipping of the V format is the same).
+// A DivergenceError is an accepted outcome only where stated.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "bridge/backends.hpp"
+#include "bridge/closed_loop.hpp"
+#include "physics/forces.hpp"
+#include "physics/params.hpp"
+
+namespace lockworm::neural {
+namespace {
+
+constexpr double kPenetrationTolerance = 1e-6;  // m, as in test_stability.cpp
+
+struct LoopCase {
+  std::string backend = "hls";
+  double seconds = 1.0;
+  double muscle_gain = 10.0;      // the physiological preset's
+  double stretch_gain_mV = 110.0;
+  double command_mV = 60.0;
+  bool ablate_all = false;
+};
+
+struct LoopResult {
+  physics::VecX x;
+  std::vector<double> potentials;
+  std::int64_t saturations = 0;
+  double max_penetration = 0.0;
+  double e0 = 0.0;
+  double e_max = 0.0;
+  double first_half_max = 0.0;
+  double second_half_max = 0.0;
+};
+
+LoopResult run_loop(const LoopCase& c) {
+  const physics::ModelParams params = physics::preset_physiological();
+  const physics::Model model = physics::Model::worm(params);
+  physics::Pose pose;
+  pose.side = physics::LyingSide::left;
+  physics::State state = model.initial_state(pose);
+  physics::Stepper stepper(model);
+  Circuit circuit = motor_circuit();
+  if (c.ablate_all) {
+    std::vector<std::string> names;
+    for (const Neuron& n : circuit.network.neurons) names.push_back(n.name);
+    ablate(circuit, names);
+  }
+  const auto engine = make_backend(c.backend, circuit.network, params.dt);
+  SensoryParams sp;
+  sp.stretch_gain_mV = c.stretch_gain_mV;
+  sp.command_mV = c.command_mV;
+  const SensoryEncoder encoder(model, circuit, sp);
+  ClosedLoop loop(model, state, stepper, *engine, encoder, LoopSettings{1, c.muscle_gain});
+  LoopResult r;
+  r.e0 = physics::kinetic_energy(model, state.v) + physics::potential_energy(model, state.x, state.theta);
+  r.e_max = r.e0;
+  const auto steps = static_cast<std::int64_t>(std::llround(c.seconds / params.dt));
+  for (std::int64_t k = 0; k < steps; ++k) {
+    loop.advance();
+    if (!state.x.allFinite() || !state.v.allFinite()) {
+      ADD_FAILURE() << "non-finite state at step " << k << " without a DivergenceError";
+      break;
+    }
+    for (int i = 0; i < model.node_count(); ++i)
+      r.max_penetration = std::max(r.max_penetration, params.floor_height - state.x[3 * i + 2]);
+    if (k % 10 != 9) continue;
+    const double e = physics::kinetic_energy(model, state.v) + physics::potential_energy(model, state.x, state.theta);
+    r.e_max = std::max(r.e_max, e);
+    double& half = 2 * (k + 1) <= steps ? r.first_half_max : r.second_half_max;
+    half = std::max(half, e);
+  }
+  r.x = state.x;
+  for (int i = 0; i < engine->neuron_count(); ++i) r.potentials.push_back(engine->potential_mV(i));
+  r.saturations = engine->saturations();
+  std::cout << "STABILITY neural " << c.backend << " " << c.seconds << " s gain " << c.muscle_gain << " stretch "
+            << c.stretch_gain_mV << " mV command " << c.command_mV << " mV" << (c.ablate_all ? " ablated" : "")
+            << ": completed; saturations " << r.saturations << ", max penetration " << r.max_penetration * 1e6
+            << " um, energy growth " << (r.first_half_max > 0 ? r.second_half_max / r.first_half_max : 0.0)
+            << std::endl;
+  return r;
+}
+
+void expect_bounded(const LoopResult& r) {
+  EXPECT_LE(r.max_penetration, kPenetrationTolerance);
+  EXPECT_LT(r.second_half_max, 2.0 * r.first_half_max) << "energy grows from the first half of the run to the second";
+}
+
+// Drives far beyond the V format (+-128 mV): proprioception at the largest
+// gain a scene allows and a 500 mV command, for the whole run. Both
+// fixed-point twins clip the same way: the body and every potential stay
+// bit-identical, and the loop stays bounded.
+void saturated_rtl_equals_hls(double seconds) {
+  LoopCase c;
+  c.stretch_gain_mV = 1e5;
+  c.command_mV = 500.0;
+  c.seconds = seconds;
+  c.backend = "rtl";
+  const LoopResult rtl = run_loop(c);
+  c.backend = "hls";
+  const LoopResult hls = run_loop(c);
+  EXPECT_GT(hls.saturations, static_cast<std::int64_t>(seconds * 1000));  // saturated on every step
+  EXPECT_EQ(rtl.saturations, hls.saturations);
+  ASSERT_EQ(rtl.x.size(), hls.x.size());
+  EXPECT_EQ(std::memcmp(rtl.x.data(), hls.x.data(), sizeof(double) * static_cast<std::size_t>(rtl.x.size())), 0);
+  EXPECT_EQ(rtl.potentials, hls.potentials);
+  expect_bounded(hls);
+}
+
+TEST(NeuralStabilityFast, SaturatedInputsRtlEqualsHls) { saturated_rtl_equals_hls(0.5); }
+TEST(NeuralStabilityFull, SaturatedInputsRtlEqualsHls) { saturated_rtl_equals_hls(5.0); }
+
+// A long stretch of saturation on the fast twin and on the float reference.
+TEST(NeuralStabilityFull, SaturatedInputsTwentySeconds) {
+  for (const char* backend : {"hls", "float"}) {
+    LoopCase c;
+    c.backend = backend;
+    c.stretch_gain_mV = 1e5;
+    c.command_mV = 500.0;
+    c.seconds = 20.0;
+    expect_bounded(run_loop(c));
+  }
+}
+
+// Muscle gain 0 (the body never moves by itself) and 10x the default.
+TEST(NeuralStabilityFast, MuscleGainZeroIsPassive) {
+  LoopCase c;
+  c.muscle_gain = 0.0;
+  const LoopResult r = run_loop(c);
+  EXPECT_LE(r.e_max, r.e0 * (1.0 + 1e-9)) << "a passive body gained energy";
+  expect_bounded(r);
+}
+TEST(NeuralStabilityFull, MuscleGainTenTimes) {
+  LoopCase c;
+  c.muscle_gain = 100.0;
+  c.seconds = 4.0;
+  expect_bounded(run_loop(c));
+}
+
+// Every neuron ablated: an empty network on every backend; the body gets
+// theta = 0 and only settles.
+void empty_circuit(const char* backend, double seconds) {
+  LoopCase c;
+  c.backend = backend;
+  c.ablate_all = true;
+  c.seconds = seconds;
+  const LoopResult r = run_loop(c);
+  EXPECT_TRUE(r.potentials.empty());
+  EXPECT_LE(r.e_max, r.e0 * (1.0 + 1e-9)) << "a passive body gained energy";
+  expect_bounded(r);
+}
+TEST(NeuralStabilityFast, EmptyCircuitEveryBackend) {
+  for (const char* b : {"rtl", "hls", "float"}) empty_circuit(b, 0.2);
+}
+TEST(NeuralStabilityFull, EmptyCircuitLong) {
+  for (const char* b : {"rtl", "hls", "float"}) empty_circuit(b, 5.0);
+}
+
+}  // namespace
+}  // namespace lockworm::neural
