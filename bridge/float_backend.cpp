@@ -153,6 +153,7 @@ class FloatBackend final : public NeuralBackend {
 
     k_leak_.resize(n);
     e_leak_.resize(n);
+    for (const Neuron& nr : net.neurons) names_.push_back(nr.name);
     bistable_.resize(n);
     v_on_.resize(n);
     v_off_.resize(n);
@@ -226,6 +227,15 @@ class FloatBackend final : public NeuralBackend {
       v_next_[i] = v_next;
       on_next_[i] = bistable_[i] && (v_next >= v_on_[i] || (v_next > v_off_[i] && on_[i] != 0)) ? 1 : 0;
     }
+    // Forward Euler diverges once a neuron's per-step gain dt (gL + g)/C
+    // passes 2; say so rather than hand the body silent garbage. A stable
+    // step stays within its inputs' range (reversals, rest, drive), so the
+    // bound grows with the drive: a huge drive is not a divergence.
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(std::abs(v_next_[i]) <= kDivergedMV + 10.0 * std::abs(drive_[i])))
+        throw NeuralDivergenceError("float backend: " + names_[i] + " reached V = " + fmt(v_next_[i]) +
+                                    " mV: forward Euler diverged; a smaller neural dt (the per-step gain dt (gL + g) / C "
+                                    "must stay below 2) or smaller conductances");
     v_.swap(v_next_);
     on_.swap(on_next_);
 
@@ -303,6 +313,7 @@ class FloatBackend final : public NeuralBackend {
   std::vector<double> out_;  // outputs of the current bank
   std::vector<double> drive_;
   std::vector<double> theta_;
+  std::vector<std::string> names_;
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,15 @@ struct EngineSnapshot {
   std::vector<double> reals;
   std::vector<std::int64_t> integers;
 };
+
+// The float backend's forward Euler step ran away: a potential became
+// non-finite or left +-(kDivergedMV + 10 |drive|) (the fixed-point engines
+// saturate instead, and count it).
+class NeuralDivergenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+inline constexpr double kDivergedMV = 1e4;
 
 class NeuralBackend {
  public:

@@ -210,6 +210,9 @@ class SceneRun {
       } catch (const hls::EngineHangError& e) {
         throw std::runtime_error(scene_.source + ": neural step " + std::to_string(tick_ + 1) + " at t = " +
                                  std::to_string(t) + " s: " + e.what());
+      } catch (const neural::NeuralDivergenceError& e) {
+        throw std::runtime_error(scene_.source + ": neural step " + std::to_string(tick_ + 1) + " at t = " +
+                                 std::to_string(t) + " s: " + e.what());
       }
       const std::uint32_t cycles = rig_->backend->last_step_cycles();
       summary_.cycles_per_step = std::max(summary_.cycles_per_step, cycles);

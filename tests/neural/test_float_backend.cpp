@@ -73,6 +73,25 @@ TEST(FloatBackend, StartsFromTheStateCompileLoads) {
   EXPECT_THROW(make_float_backend(net, 1e-3), NetworkError);
 }
 
+// Forward Euler with a per-step gain above 2 oscillates with growing
+// amplitude: the backend stops with an error naming the neuron instead of
+// handing out ever larger potentials.
+TEST(FloatBackend, DivergingEulerStepIsAnError) {
+  const Network net = single_neuron(1.0, 3.0, -60.0);  // k = dt gL / C = 3 at 1 ms
+  const auto b = make_float_backend(net, 1e-3);
+  b->set_drive(0, 10.0);
+  try {
+    for (int i = 0; i < 100; ++i) b->step();
+    FAIL() << "no error; V = " << b->potential_mV(0);
+  } catch (const NeuralDivergenceError& e) {
+    EXPECT_NE(std::string(e.what()).find(net.neurons[0].name + " reached V = "), std::string::npos) << e.what();
+  }
+  // At k = 0.3 the same neuron settles.
+  const auto stable = make_float_backend(single_neuron(1.0, 0.3, -60.0), 1e-3);
+  for (int i = 0; i < 1000; ++i) stable->step();
+  EXPECT_NEAR(stable->potential_mV(0), -60.0, 1e-9);
+}
+
 TEST(FloatBackend, LeakRelaxesByTheExactRecurrence) {
   const double dt = 1e-3;
   const Network net = single_neuron(1.0, 0.1, -60.0);
