@@ -71,7 +71,9 @@ std::vector<Setting> settings(bool quick) {
   if (quick) {  // small enough for a test: 13 rings, 0.5 ms
     ref.rings = 13;
     s.push_back({"reference", "reference", ref});
-    for (double dt : {1e-3, 5e-3}) s.push_back({"physics dt", "dt " + sci(dt), with_dt(ref, dt)});
+    // 2 ms, not more: the neural step follows the physics step, and past
+    // about 2.5 ms the float backend's forward Euler diverges on AVB.
+    for (double dt : {1e-3, 2e-3}) s.push_back({"physics dt", "dt " + sci(dt), with_dt(ref, dt)});
     Knobs hls = ref;
     hls.backend = "hls";
     s.push_back({"neural backend", "hls", hls});
@@ -223,6 +225,8 @@ Trace run_setting(const bridge::Scene& scene, const std::string& backend_name, d
       if (k % ticks_per_sample == 0) sample();
     }
   } catch (const physics::DivergenceError& e) {
+    t.divergence = e.what();
+  } catch (const neural::NeuralDivergenceError& e) {
     t.divergence = e.what();
   }
   t.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,7 +2,7 @@
 # `lockworm bench tradeoffs` end to end (--quick): bad options fail naming
 # the option; the CSV has the documented columns, one row per setting; the
 # reference row's errors are exactly 0 (it is compared with itself); the
-# errors grow with the physics dt (1 ms, then 5 ms, against 0.5 ms); the
+# errors grow with the physics dt (1 ms, then 2 ms, against 0.5 ms); the
 # markdown section is rewritten between its markers and the text around
 # them is kept; the SVG is written.
 # Usage: tradeoffs_test.sh LOCKWORM_BINARY SCENES_DIR
@@ -49,10 +49,10 @@ done
 check "reference cost ratio is 1" "[ \"\$(row reference cost_ratio)\" = 1 ]"
 check "every setting completed" "[ -z \"\$(col status | grep -v '^ok$')\" ]"
 a=$(row "dt 0.001" centroid_rms_um)
-b=$(row "dt 0.005" centroid_rms_um)
+b=$(row "dt 0.002" centroid_rms_um)
 check "centroid error grows with dt ($a < $b um)" "awk -v a='$a' -v b='$b' 'BEGIN {exit !(a > 0 && b > a)}'"
 a=$(row "dt 0.001" kymograph_rms)
-b=$(row "dt 0.005" kymograph_rms)
+b=$(row "dt 0.002" kymograph_rms)
 check "kymograph error grows with dt ($a < $b)" "awk -v a='$a' -v b='$b' 'BEGIN {exit !(a > 0 && b > a)}'"
 
 check "markdown keeps the text above" "grep -qF 'kept above' '$work/t.md'"
