@@ -149,7 +149,8 @@ TEST(Checkpoint, CheckpointedRunMatchesThePlainRun) {
 class BadCheckpoint : public ::testing::Test {
  protected:
   void SetUp() override {
-    out_ = temp("bad");
+    // One folder per test: ctest runs them in parallel.
+    out_ = temp(std::string("bad-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     RunOptions options;
     options.checkpoint_every = 0.04;
     options.on_checkpoint = [](const fs::path&) { throw Stop{}; };
