@@ -27,6 +27,16 @@ verilate(lockworm_rtl_model
   TRACE_FST
   INCLUDE_DIRS ${LOCKWORM_RTL_DIR}
   VERILATOR_ARGS -Wall --no-timing --x-assign unique --x-initial unique -O3)
+# The same engine at non-default fraction bits (V Q7.6, K Q1.10), for the
+# RTL-vs-HLS check away from the defaults: a second model in the same
+# library, so the Verilator runtime is compiled once.
+verilate(lockworm_rtl_model
+  SOURCES ${LOCKWORM_RTL_LINT_CONFIG} ${LOCKWORM_RTL_CORE_SOURCES}
+  TOP_MODULE lw_engine
+  PREFIX Vlw_engine_v6k10
+  TRACE_FST
+  INCLUDE_DIRS ${LOCKWORM_RTL_DIR}
+  VERILATOR_ARGS -Wall --no-timing --x-assign unique --x-initial unique -O3 -GVFrac=6 -GKFrac=10)
 if(LOCKWORM_SANITIZE)
   # Verilator's bundled FST writer (gtkwave/fstapi.c) stores through
   # unaligned pointers by design; that is not our code to fix.

@@ -1,40 +1,57 @@
 #include "hls/lw_engine.hpp"
 
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
 namespace lockworm::hls {
 namespace {
 
 using i64 = int64_t;
 
 int32_t sat(i64 x, int width) { return static_cast<int32_t>(saturate(x, width)); }
+// The S and P sums are up to 42 bits wide at the widest formats.
+i64 sat64(i64 x, int width) { return saturate(x, width); }
 
 // Clamp an end pointer to the entry memory, as the RTL does.
 int clamp_end(uint16_t end) { return end > kMaxEntries ? kMaxEntries : end; }
 
 struct Sums {
-  int32_t exc = 0;  // S
-  int32_t inh = 0;  // S
-  int32_t g = 0;    // K-scaled sum of gap weights, SWidth wide
-  int32_t gv = 0;   // P
+  i64 exc = 0;  // S
+  i64 inh = 0;  // S
+  i64 g = 0;    // K-scaled sum of gap weights, SWidth wide
+  i64 gv = 0;   // P
 };
 
-}  // namespace
+// A stored word as the RTL holds it: its low `width` bits, sign-extended.
+int32_t word(int32_t stored, int width) { return sign_extend(static_cast<uint32_t>(stored), width); }
 
-int32_t neuron_output(const EngineConfig& config, int neuron, int32_t v, bool on) {
-  if (config.type[neuron] != 0) return on ? kKOne : 0;
-  return sign_extend(static_cast<uint16_t>(config.sigmoid[sigmoid_index(v)]), kKWidth);
+template <int VFrac, int KFrac>
+int32_t output_q(const EngineConfig& config, int neuron, int32_t v, bool on) {
+  constexpr Formats F{VFrac, KFrac};
+  if (config.type[neuron] != 0) return on ? k_one(F) : 0;
+  return word(config.sigmoid[sigmoid_index(F, v)], F.k_width());
 }
 
-void engine_step(const EngineConfig& config, EngineState& state) {
-#pragma HLS INTERFACE mode = bram port = config
-#pragma HLS INTERFACE mode = bram port = state
-#pragma HLS INTERFACE mode = s_axilite port = return
+// The kernel at one set of formats. Every product and sum is formed exactly
+// in int64 (the widest, a K*K product at k_frac 19, is 42 bits) and then
+// saturated to its format, in the order of docs/neural-engine.md.
+template <int VFrac, int KFrac>
+void engine_step_q(const EngineConfig& config, EngineState& state) {
+  constexpr Formats F{VFrac, KFrac};
+  constexpr int VW = F.v_width();
+  constexpr int KW = F.k_width();
+  constexpr int SW = F.s_width();
+  constexpr int PW = F.p_width();
+  constexpr int KF = F.k_frac;
   const int n_neurons = config.n_neurons > kMaxNeurons ? kMaxNeurons : config.n_neurons;
   const int n_muscles = config.n_muscles > kMaxMuscles ? kMaxMuscles : config.n_muscles;
-  const int32_t e_exc = sign_extend(static_cast<uint16_t>(config.e_exc), kVWidth);
-  const int32_t e_inh = sign_extend(static_cast<uint16_t>(config.e_inh), kVWidth);
+  const int32_t e_exc = word(config.e_exc, VW);
+  const int32_t e_inh = word(config.e_inh, VW);
 
   // Double buffer: every neuron reads the old bank, writes the new one.
-  int16_t v_new[kMaxNeurons];
+  int32_t v_new[kMaxNeurons];
   uint8_t on_new[kMaxNeurons];
   int ptr = 0;
 
@@ -48,49 +65,49 @@ neurons:
 #pragma HLS PIPELINE II = 1
       if (ptr >= end) break;
       const uint32_t e = config.entry[ptr++];
-      const int pre = entry_index(e);
-      const int32_t w = entry_weight(e);
-      const int32_t v_pre = sign_extend(static_cast<uint16_t>(state.v[pre]), kVWidth);
+      const int pre = entry_index(F, e);
+      const int32_t w = entry_weight(F, e);
+      const int32_t v_pre = word(state.v[pre], VW);
       switch (entry_kind(e)) {
         case kKindExc:
-          sums.exc = sat(i64{sums.exc} + i64{w} * neuron_output(config, pre, v_pre, state.on[pre] != 0), kSWidth);
+          sums.exc = sat64(sums.exc + i64{w} * output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0), SW);
           break;
         case kKindInh:
-          sums.inh = sat(i64{sums.inh} + i64{w} * neuron_output(config, pre, v_pre, state.on[pre] != 0), kSWidth);
+          sums.inh = sat64(sums.inh + i64{w} * output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0), SW);
           break;
         case kKindGap:
-          sums.g = sat(i64{sums.g} + w, kSWidth);
-          sums.gv = sat(i64{sums.gv} + i64{w} * v_pre, kPWidth);
+          sums.g = sat64(sums.g + w, SW);
+          sums.gv = sat64(sums.gv + i64{w} * v_pre, PW);
           break;
         default:  // reserved kind: no effect
           break;
       }
     }
-    const int32_t v = sign_extend(static_cast<uint16_t>(state.v[n]), kVWidth);
-    const int32_t k_leak = sign_extend(static_cast<uint16_t>(config.k_leak[n]), kKWidth);
-    const int32_t e_leak = sign_extend(static_cast<uint16_t>(config.e_leak[n]), kVWidth);
-    const int32_t i_ext = sign_extend(static_cast<uint16_t>(state.i_ext[n]), kVWidth);
-    const int32_t s_exc = sat(round_shift(sums.exc, kKFrac), kKWidth);
-    const int32_t s_inh = sat(round_shift(sums.inh, kKFrac), kKWidth);
-    const int32_t g = sat(sums.g, kKWidth);
-    const int32_t d_leak = sat(i64{e_leak} - v + i_ext, kVWidth);
-    const int32_t d_exc = sat(i64{e_exc} - v, kVWidth);
-    const int32_t d_inh = sat(i64{e_inh} - v, kVWidth);
+    const int32_t v = word(state.v[n], VW);
+    const int32_t k_leak = word(config.k_leak[n], KW);
+    const int32_t e_leak = word(config.e_leak[n], VW);
+    const int32_t i_ext = word(state.i_ext[n], VW);
+    const int32_t s_exc = sat(round_shift(sums.exc, KF), KW);
+    const int32_t s_inh = sat(round_shift(sums.inh, KF), KW);
+    const int32_t g = sat(sums.g, KW);
+    const int32_t d_leak = sat(i64{e_leak} - v + i_ext, VW);
+    const int32_t d_exc = sat(i64{e_exc} - v, VW);
+    const int32_t d_inh = sat(i64{e_inh} - v, VW);
 
-    int32_t acc = sat(i64{k_leak} * d_leak, kPWidth);
-    acc = sat(i64{acc} + i64{s_exc} * d_exc, kPWidth);
-    acc = sat(i64{acc} + i64{s_inh} * d_inh, kPWidth);
-    acc = sat(i64{acc} + sums.gv, kPWidth);
-    acc = sat(i64{acc} - i64{g} * v, kPWidth);
-    const int32_t v_next = sat(i64{v} + round_shift(acc, kKFrac), kVWidth);
+    i64 acc = sat64(i64{k_leak} * d_leak, PW);
+    acc = sat64(acc + i64{s_exc} * d_exc, PW);
+    acc = sat64(acc + i64{s_inh} * d_inh, PW);
+    acc = sat64(acc + sums.gv, PW);
+    acc = sat64(acc - i64{g} * v, PW);
+    const int32_t v_next = sat(i64{v} + round_shift(acc, KF), VW);
 
     bool on = false;
     if (config.type[n] != 0) {
-      const int32_t v_on = sign_extend(static_cast<uint16_t>(config.v_on[n]), kVWidth);
-      const int32_t v_off = sign_extend(static_cast<uint16_t>(config.v_off[n]), kVWidth);
+      const int32_t v_on = word(config.v_on[n], VW);
+      const int32_t v_off = word(config.v_off[n], VW);
       on = v_next >= v_on ? true : (v_next <= v_off ? false : state.on[n] != 0);
     }
-    v_new[n] = static_cast<int16_t>(v_next);
+    v_new[n] = v_next;
     on_new[n] = on ? 1 : 0;
   }
 
@@ -102,31 +119,75 @@ commit:
   }
 
   // Muscles read the new state: theta(n) follows V(n) with no extra step.
-  const int32_t alpha = sign_extend(static_cast<uint16_t>(config.muscle_alpha), kKWidth);
-  const int32_t theta_max = sign_extend(static_cast<uint16_t>(config.theta_max), kKWidth);
+  const int32_t alpha = word(config.muscle_alpha, KW);
+  const int32_t theta_max = word(config.theta_max, KW);
 muscles:
   for (int m = 0; m < kMaxMuscles; ++m) {
     if (m >= n_muscles) break;
-    int32_t drive_sum = 0;  // S
+    i64 drive_sum = 0;  // S
     const int end = clamp_end(config.muscle_row_end[m]);
   muscle_entries:
     for (int k = 0; k < kMaxEntries; ++k) {
 #pragma HLS PIPELINE II = 1
       if (ptr >= end) break;
       const uint32_t e = config.entry[ptr++];
-      const int pre = entry_index(e);
-      const int32_t v_pre = sign_extend(static_cast<uint16_t>(state.v[pre]), kVWidth);
-      drive_sum = sat(i64{drive_sum} + i64{entry_weight(e)} * neuron_output(config, pre, v_pre, state.on[pre] != 0),
-                      kSWidth);
+      const int pre = entry_index(F, e);
+      const int32_t v_pre = word(state.v[pre], VW);
+      drive_sum = sat64(drive_sum + i64{entry_weight(F, e)} *
+                                        output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0),
+                        SW);
     }
-    const int32_t theta = sign_extend(static_cast<uint16_t>(state.theta[m]), kKWidth);
-    const int32_t drive = sat(round_shift(drive_sum, kKFrac), kKWidth);
-    const int32_t diff = sat(i64{drive} - theta, kKWidth);
-    int32_t next = sat(i64{theta} + round_shift(i64{alpha} * diff, kKFrac), kKWidth);
+    const int32_t theta = word(state.theta[m], KW);
+    const int32_t drive = sat(round_shift(drive_sum, KF), KW);
+    const int32_t diff = sat(i64{drive} - theta, KW);
+    int32_t next = sat(i64{theta} + round_shift(i64{alpha} * diff, KF), KW);
     if (next < 0) next = 0;
     if (next > theta_max) next = theta_max;
-    state.theta[m] = static_cast<int16_t>(next);
+    state.theta[m] = next;
   }
+}
+
+// Every allowed (v_frac, k_frac), row-major by v_frac.
+constexpr int kVCount = kVFracMax - kVFracMin + 1;
+constexpr int kKCount = kKFracMax - kKFracMin + 1;
+using StepFn = void (*)(const EngineConfig&, EngineState&);
+using OutputFn = int32_t (*)(const EngineConfig&, int, int32_t, bool);
+
+template <std::size_t... I>
+constexpr std::array<StepFn, sizeof...(I)> step_table(std::index_sequence<I...>) {
+  return {&engine_step_q<kVFracMin + static_cast<int>(I) / kKCount, kKFracMin + static_cast<int>(I) % kKCount>...};
+}
+template <std::size_t... I>
+constexpr std::array<OutputFn, sizeof...(I)> output_table(std::index_sequence<I...>) {
+  return {&output_q<kVFracMin + static_cast<int>(I) / kKCount, kKFracMin + static_cast<int>(I) % kKCount>...};
+}
+constexpr auto kSteps = step_table(std::make_index_sequence<kVCount * kKCount>{});
+constexpr auto kOutputs = output_table(std::make_index_sequence<kVCount * kKCount>{});
+
+std::size_t table_index(const Formats& f) {
+  if (!formats_allowed(f))
+    throw std::invalid_argument("engine formats v_frac " + std::to_string(f.v_frac) + ", k_frac " +
+                                std::to_string(f.k_frac) + "; allowed v_frac " + std::to_string(kVFracMin) + ".." +
+                                std::to_string(kVFracMax) + ", k_frac " + std::to_string(kKFracMin) + ".." +
+                                std::to_string(kKFracMax));
+  return static_cast<std::size_t>((f.v_frac - kVFracMin) * kKCount + (f.k_frac - kKFracMin));
+}
+
+}  // namespace
+
+int32_t neuron_output(const Formats& formats, const EngineConfig& config, int neuron, int32_t v, bool on) {
+  return kOutputs[table_index(formats)](config, neuron, v, on);
+}
+
+void engine_step(const EngineConfig& config, EngineState& state) {
+#pragma HLS INTERFACE mode = bram port = config
+#pragma HLS INTERFACE mode = bram port = state
+#pragma HLS INTERFACE mode = s_axilite port = return
+  engine_step_q<kDefaultFormats.v_frac, kDefaultFormats.k_frac>(config, state);
+}
+
+void engine_step(const Formats& formats, const EngineConfig& config, EngineState& state) {
+  kSteps[table_index(formats)](config, state);
 }
 
 }  // namespace lockworm::hls

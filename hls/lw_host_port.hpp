@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -48,26 +49,41 @@ int entries_visited(const EngineConfig& config);
 uint32_t step_cycles(int neurons, int muscles, int entries);
 uint32_t step_cycles(const EngineConfig& config);
 
+// "V Q7.8 / K Q1.14": the formats as messages name them.
+std::string format_name(const Formats& formats);
+
 // Every host write that loads `config` and the state `state`, in address
-// order: registers, then each memory region.
-std::vector<std::pair<uint32_t, uint32_t>> configuration_writes(const EngineConfig& config,
+// order: registers, then each memory region. Each V or K word is sent as its
+// low VWidth / KWidth bits (the V region: the latch at bit VWidth).
+std::vector<std::pair<uint32_t, uint32_t>> configuration_writes(const Formats& formats, const EngineConfig& config,
                                                                 const EngineState& state);
-void load(HostPort& port, const EngineConfig& config, const EngineState& state);
+void load(HostPort& port, const Formats& formats, const EngineConfig& config, const EngineState& state);
+inline std::vector<std::pair<uint32_t, uint32_t>> configuration_writes(const EngineConfig& config,
+                                                                       const EngineState& state) {
+  return configuration_writes(kDefaultFormats, config, state);
+}
+inline void load(HostPort& port, const EngineConfig& config, const EngineState& state) {
+  load(port, kDefaultFormats, config, state);
+}
 
 // The HLS kernel behind the register map, with the RTL's access rules:
 // out-of-range offsets are ignored (writes) or read as 0, and set the
-// sticky access-error bit.
+// sticky access-error bit. At the given formats (std::invalid_argument
+// outside the allowed range), with the RTL's field widths: a V or K word
+// keeps its low VWidth / KWidth bits and reads back zero-extended.
 class HlsHostPort final : public HostPort {
  public:
-  HlsHostPort();
+  explicit HlsHostPort(const Formats& formats = kDefaultFormats);
   void write(uint32_t addr, uint32_t data) override;
   uint32_t read(uint32_t addr) override;
   uint32_t step() override;
 
   const EngineConfig& config() const { return *config_; }
   const EngineState& state() const { return *state_; }
+  const Formats& formats() const { return formats_; }
 
  private:
+  Formats formats_;
   std::unique_ptr<EngineConfig> config_;
   std::unique_ptr<EngineState> state_;
   bool done_ = false;

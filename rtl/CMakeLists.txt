@@ -13,4 +13,14 @@ add_test(NAME rtl_lint
          COMMAND ${VERILATOR_BIN} --lint-only -Wall --top-module lw_engine -I${CMAKE_CURRENT_SOURCE_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt ${LOCKWORM_RTL_CORE_SOURCES})
 set_tests_properties(rtl_lint PROPERTIES LABELS "unit")
+# The same at non-default fraction bits: the narrow setting the second
+# Verilator model is built at (bridge/), and the widest corner allowed.
+foreach(q "6;10" "12;19")
+  list(GET q 0 vfrac)
+  list(GET q 1 kfrac)
+  add_test(NAME rtl_lint_v${vfrac}_k${kfrac}
+           COMMAND ${VERILATOR_BIN} --lint-only -Wall -GVFrac=${vfrac} -GKFrac=${kfrac} --top-module lw_engine
+                   -I${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt ${LOCKWORM_RTL_CORE_SOURCES})
+  set_tests_properties(rtl_lint_v${vfrac}_k${kfrac} PROPERTIES LABELS "unit")
+endforeach()
 add_subdirectory(fpga)

@@ -11,7 +11,17 @@
 // The arithmetic is specified in docs/neural-engine.md and is bit-exact with
 // hls/lw_engine.cpp. Cycles per step:
 //   17 * neurons + 12 * muscles + entries visited + 3.
-module lw_engine (
+//
+// VFrac and KFrac are the fraction bits of V (Q7.VFrac, mV) and K
+// (Q1.KFrac); every other width follows from them. The defaults (V Q7.8,
+// K Q1.14) are the FPGA build and the only setting yosys synthesises; the
+// allowed range is LwVFracMin..LwVFracMax and LwKFracMin..LwKFracMax in
+// lw_formats.svh (the entry packs a KWidth weight and the 9-bit index below
+// its kind bits, so KFrac <= 19).
+module lw_engine #(
+  parameter int VFrac = 8,   // = LwVFracDefault
+  parameter int KFrac = 14   // = LwKFracDefault
+) (
   input  logic        clk_i,
   input  logic        rst_ni,
   // Host port (LwAddrWidth = 18 address bits, 32-bit data). Reads answer one
@@ -27,20 +37,24 @@ module lw_engine (
 );
   `include "lw_formats.svh"
 
-  localparam int VW = LwVWidth;
-  localparam int KW = LwKWidth;
-  localparam int SW = LwSWidth;
-  localparam int PW = LwPWidth;
-  localparam int KF = LwKFrac;
+  localparam int VW = 1 + LwVInt + VFrac;           // V
+  localparam int KW = 1 + LwKInt + KFrac;           // K
+  localparam int SW = 1 + LwSInt + 2 * KFrac;       // S = KW + KW: a K*K product
+  localparam int PW = 1 + LwPInt + KFrac + VFrac;   // P = KW + VW: a K*V product
+  localparam int KF = KFrac;
+  // The one multiplier takes a K operand and a K or V one; its product is
+  // as wide as the wider of S and P.
+  localparam int MW = (VW > KW) ? VW : KW;
+  localparam int ProdW = KW + MW;
   localparam int NIdxW = LwIndexBits;
   localparam int EAddrW = $clog2(LwMaxEntries);
   localparam int EEndW = EAddrW + 1;
   localparam int MIdxW = $clog2(LwMaxMuscles);
-  // Every intermediate fits 34 bits: the widest is a sum of two 32-bit values
-  // plus a rounding constant. Saturation checks that the bits above the
-  // target width all equal its sign bit, which maps onto LUTs instead of
-  // magnitude comparators' carry chains.
-  localparam int XW = 34;
+  // Every intermediate fits XW bits (34 at the defaults): the widest is a sum
+  // of two ProdW-bit values plus a rounding constant. Saturation checks that
+  // the bits above the target width all equal its sign bit, which maps onto
+  // LUTs instead of magnitude comparators' carry chains.
+  localparam int XW = ProdW + 2;
   localparam logic signed [XW-1:0] Half = XW'(1) <<< (KF - 1);
   localparam logic signed [KW-1:0] KOne = KW'(1 << KF);
 
@@ -56,6 +70,16 @@ module lw_engine (
   endfunction
   function automatic logic signed [XW-1:0] ext_p(input logic signed [PW-1:0] a);
     ext_p = {{(XW - PW){a[PW-1]}}, a};
+  endfunction
+  function automatic logic signed [XW-1:0] ext_prod(input logic signed [ProdW-1:0] a);
+    ext_prod = {{(XW - ProdW){a[ProdW-1]}}, a};
+  endfunction
+  // The multiplier's second operand from a V or a K word (sign-extended).
+  function automatic logic signed [MW-1:0] mop_v(input logic signed [VW-1:0] a);
+    mop_v = MW'(a);
+  endfunction
+  function automatic logic signed [MW-1:0] mop_k(input logic signed [KW-1:0] a);
+    mop_k = MW'(a);
   endfunction
   function automatic logic signed [VW-1:0] sat_v(input logic signed [XW-1:0] x);
     if (&x[XW-1:VW-1] || ~|x[XW-1:VW-1]) sat_v = x[VW-1:0];
@@ -177,7 +201,7 @@ module lw_engine (
   logic [NIdxW-1:0] s1_pre;
   logic [1:0] s1_kind;
   assign issue = (state_q == StStream) && (ptr_q < end_q);
-  assign s1_pre = entry_rdata[16 +: NIdxW];
+  assign s1_pre = entry_rdata[KW +: NIdxW];
   assign s1_kind = muscle_q ? 2'(LwKindExc) : entry_rdata[31:30];
 
   // accumulators
@@ -186,8 +210,8 @@ module lw_engine (
 
   // the shared multiplier
   logic signed [KW-1:0] mul_a;
-  logic signed [15:0] mul_b;
-  logic signed [31:0] prod_q;
+  logic signed [MW-1:0] mul_b;
+  logic signed [ProdW-1:0] prod_q;
 
   // finish registers
   logic signed [VW-1:0] f_v_q, f_von_q, f_voff_q, f_dleak_q, f_dexc_q, f_dinh_q;
@@ -206,7 +230,7 @@ module lw_engine (
     else if (f_vnext_q >= f_von_q) on_next = 1'b1;
     else if (f_vnext_q <= f_voff_q) on_next = 1'b0;
     else on_next = f_on_q;
-    theta_sat = sat_k(ext_k(f_theta_q) + rnd({{(XW - 32){prod_q[31]}}, prod_q}));
+    theta_sat = sat_k(ext_k(f_theta_q) + rnd(ext_prod(prod_q)));
     // Clamp to 0, then to theta_max, in that order (as the HLS twin does; a
     // negative theta_max therefore wins). Written with one comparator and
     // the two sign bits so the two clamps do not chain.
@@ -221,14 +245,14 @@ module lw_engine (
     if (p3_type_q) s3_out = p3_on_q ? KOne : '0;
     else s3_out = sig_rdata;
     unique case (state_q)
-      StNFin2: begin mul_a = f_kleak_q; mul_b = f_dleak_q; end
-      StNFin3: begin mul_a = f_sexc_q;  mul_b = f_dexc_q;  end
-      StNFin4: begin mul_a = f_sinh_q;  mul_b = f_dinh_q;  end
-      StNFin5, StNFin6: begin mul_a = f_g_q; mul_b = f_v_q; end  // held for NFin7
-      StMFin2: begin mul_a = alpha_q;   mul_b = f_diff_q;  end
+      StNFin2: begin mul_a = f_kleak_q; mul_b = mop_v(f_dleak_q); end
+      StNFin3: begin mul_a = f_sexc_q;  mul_b = mop_v(f_dexc_q);  end
+      StNFin4: begin mul_a = f_sinh_q;  mul_b = mop_v(f_dinh_q);  end
+      StNFin5, StNFin6: begin mul_a = f_g_q; mul_b = mop_v(f_v_q); end  // held for NFin7
+      StMFin2: begin mul_a = alpha_q;   mul_b = mop_k(f_diff_q);  end
       default: begin
         mul_a = p3_w_q;
-        mul_b = (p3_kind_q == 2'(LwKindGap)) ? p3_v_q : s3_out;
+        mul_b = (p3_kind_q == 2'(LwKindGap)) ? mop_v(p3_v_q) : mop_k(s3_out);
       end
     endcase
   end
@@ -394,11 +418,11 @@ module lw_engine (
       acc_gv_q <= '0;
     end else if (state_q == StStream && v4_q) begin
       unique case (p4_kind_q)
-        2'(LwKindExc): acc_exc_q <= sat_s(ext_s(acc_exc_q) + ext_s(prod_q));
-        2'(LwKindInh): acc_inh_q <= sat_s(ext_s(acc_inh_q) + ext_s(prod_q));
+        2'(LwKindExc): acc_exc_q <= sat_s(ext_s(acc_exc_q) + ext_prod(prod_q));
+        2'(LwKindInh): acc_inh_q <= sat_s(ext_s(acc_inh_q) + ext_prod(prod_q));
         2'(LwKindGap): begin
           acc_g_q <= sat_s(ext_s(acc_g_q) + ext_k(p4_w_q));
-          acc_gv_q <= sat_p(ext_p(acc_gv_q) + ext_s(prod_q));
+          acc_gv_q <= sat_p(ext_p(acc_gv_q) + ext_prod(prod_q));
         end
         default: ;
       endcase
@@ -421,11 +445,11 @@ module lw_engine (
         f_dexc_q <= sat_v(ext_v(e_exc_q) - ext_v(v_rdata[VW-1:0]));
         f_dinh_q <= sat_v(ext_v(e_inh_q) - ext_v(v_rdata[VW-1:0]));
       end
-      StNFin3: f_acc_q <= prod_q;
-      StNFin4: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_s(prod_q));
-      StNFin5: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_s(prod_q));
+      StNFin3: f_acc_q <= prod_q[PW-1:0];  // a K*V product fits P (PW = KW + VW) exactly
+      StNFin4: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_prod(prod_q));
+      StNFin5: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_prod(prod_q));
       StNFin6: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_p(acc_gv_q));
-      StNFin7: f_acc_q <= sat_p(ext_p(f_acc_q) - ext_s(prod_q));
+      StNFin7: f_acc_q <= sat_p(ext_p(f_acc_q) - ext_prod(prod_q));
       StNFin8: f_vnext_q <= v_next;
       StMFin3: f_thsat_q <= theta_sat;
       StMFin0: f_drive_q <= sat_k(rnd(ext_s(acc_exc_q)));
@@ -533,10 +557,10 @@ module lw_engine (
       14'(LwRegStatus):     reg_rdata_q <= {29'd0, err_q, done_q, !idle};
       14'(LwRegNNeurons):   reg_rdata_q <= 32'(n_neurons_q);
       14'(LwRegNMuscles):   reg_rdata_q <= 32'(n_muscles_q);
-      14'(LwRegEExc):       reg_rdata_q <= {16'd0, e_exc_q};
-      14'(LwRegEInh):       reg_rdata_q <= {16'd0, e_inh_q};
-      14'(LwRegMAlpha):     reg_rdata_q <= {16'd0, alpha_q};
-      14'(LwRegThetaMax):   reg_rdata_q <= {16'd0, theta_max_q};
+      14'(LwRegEExc):       reg_rdata_q <= {{(32 - VW){1'b0}}, e_exc_q};
+      14'(LwRegEInh):       reg_rdata_q <= {{(32 - VW){1'b0}}, e_inh_q};
+      14'(LwRegMAlpha):     reg_rdata_q <= {{(32 - KW){1'b0}}, alpha_q};
+      14'(LwRegThetaMax):   reg_rdata_q <= {{(32 - KW){1'b0}}, theta_max_q};
       14'(LwRegCycles):     reg_rdata_q <= last_cyc_q;
       14'(LwRegSteps):      reg_rdata_q <= steps_q;
       14'(LwRegMaxNeurons): reg_rdata_q <= LwMaxNeurons;

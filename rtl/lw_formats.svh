@@ -5,13 +5,27 @@
 // on pkg:: scoped names. No include guard, so every including module gets
 // its own copy of the names.
 
-// Formats (Qm.f = sign, m integer bits, f fraction bits; all saturate).
-localparam int LwVWidth   = 16;  // V: Q7.8 mV (potentials, reversals, thresholds, input drive)
-localparam int LwVFrac    = 8;
-localparam int LwKWidth   = 16;  // K: Q1.14 per-step gains, weights, activations, theta
-localparam int LwKFrac    = 14;
-localparam int LwSWidth   = 32;  // S: Q3.28 sums of K*K products
-localparam int LwPWidth   = 32;  // P: Q9.22 sums of K*V products (mV)
+// Formats (Qm.f = sign, m integer bits, f fraction bits; all saturate). The
+// integer parts are fixed; the fraction bits of V and K are lw_engine's
+// parameters VFrac and KFrac, and the widths follow (lw_engine.sv):
+//   V Q7.VFrac (potentials, reversals, thresholds, input drive, mV)
+//   K Q1.KFrac (per-step gains, weights, activations, theta)
+//   S Q3.(2 KFrac) (sums of K*K products)
+//   P Q9.(KFrac + VFrac) (sums of K*V products, mV)
+// The defaults are the FPGA build: V Q7.8 (16 bit), K Q1.14 (16), S Q3.28
+// (32), P Q9.22 (32). The allowed range is set by the entry layout (KWidth
+// weight bits and the 9-bit index below the kind: KFrac <= 19) and by the
+// trade-off study's axis; hls/lw_formats.hpp gives the reasons.
+localparam int LwVInt     = 7;
+localparam int LwKInt     = 1;
+localparam int LwSInt     = 3;
+localparam int LwPInt     = 9;
+localparam int LwVFracDefault = 8;
+localparam int LwKFracDefault = 14;
+localparam int LwVFracMin = 4;
+localparam int LwVFracMax = 12;
+localparam int LwKFracMin = 8;
+localparam int LwKFracMax = 19;
 localparam int LwSigBits  = 8;   // activation table index: the top 8 bits of V
 
 // Capacities.
@@ -20,7 +34,8 @@ localparam int LwMaxEntries = 16384;
 localparam int LwMaxMuscles = 128;
 localparam int LwIndexBits  = 9;   // neuron index field of an entry
 
-// Connection entry: [15:0] weight (K), [24:16] neuron index, [31:30] kind.
+// Connection entry: [KWidth-1:0] weight (K), [KWidth+8:KWidth] neuron index,
+// [31:30] kind ([15:0], [24:16], [31:30] at the defaults).
 localparam int LwKindExc = 0;
 localparam int LwKindInh = 1;
 localparam int LwKindGap = 2;
@@ -28,7 +43,7 @@ localparam int LwKindGap = 2;
 // Host address map: addr[17:14] selects a region, addr[13:0] the word in it.
 localparam int LwAddrWidth     = 18;
 localparam int LwRegionReg     = 0;
-localparam int LwRegionV       = 1;   // {state bit 16, V[15:0]} of the current bank
+localparam int LwRegionV       = 1;   // {latch at bit VWidth, V} of the current bank
 localparam int LwRegionIExt    = 2;
 localparam int LwRegionKLeak   = 3;
 localparam int LwRegionELeak   = 4;

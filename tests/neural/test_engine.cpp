@@ -1,11 +1,15 @@
 // The RTL engine (Verilator) against its HLS twin, bit for bit: random
 // networks from 1 neuron to full capacity with every format's extremes, the
 // cycle formula on every step, the host port's access rules, and
-// X-robustness under Verilator's three reset policies.
+// X-robustness under Verilator's three reset policies; at the default
+// formats and again at V Q7.6 / K Q1.10, the second model built
+// (-GVFrac=6 -GKFrac=10), where every field sits at other bit positions.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "bridge/rtl_host_port.hpp"
 #include "tests/neural/random_engine.hpp"
@@ -15,6 +19,8 @@ namespace {
 
 using hls::address;
 
+constexpr hls::Formats kNarrow{6, 10};
+
 struct Case {
   const char* name;
   test::RandomSpec spec;
@@ -22,18 +28,19 @@ struct Case {
   uint64_t seed;
 };
 
-void expect_equivalent(const Case& c, const neural::RtlOptions& rtl_options = {}) {
+void expect_equivalent(const Case& c, const neural::RtlOptions& rtl_options = {},
+                       const hls::Formats& formats = hls::kDefaultFormats) {
   std::mt19937_64 rng(c.seed);
   auto config = std::make_unique<hls::EngineConfig>();
   auto state = std::make_unique<hls::EngineState>();
-  test::random_engine(rng, c.spec, *config, *state);
-  hls::HlsHostPort golden;
-  neural::RtlHostPort rtl(rtl_options);
-  hls::load(golden, *config, *state);
-  hls::load(rtl, *config, *state);
+  test::random_engine(rng, c.spec, *config, *state, formats);
+  hls::HlsHostPort golden(formats);
+  neural::RtlHostPort rtl(rtl_options, formats);
+  hls::load(golden, formats, *config, *state);
+  hls::load(rtl, formats, *config, *state);
   const uint32_t formula = hls::step_cycles(*config);
   for (int step = 0; step < c.steps; ++step) {
-    for (const auto& [addr, data] : test::random_inputs(rng, c.spec.neurons, c.spec.extreme_fraction)) {
+    for (const auto& [addr, data] : test::random_inputs(rng, c.spec.neurons, c.spec.extreme_fraction, formats)) {
       golden.write(addr, data);
       rtl.write(addr, data);
     }
@@ -65,21 +72,23 @@ TEST(EngineEquivalence, FullCapacity) {
   expect_equivalent(c);
 }
 
-TEST(EngineEquivalence, ManySeeds) {
-  for (uint64_t seed = 100; seed < 140; ++seed) {
+void many_seeds(const hls::Formats& formats, uint64_t first, uint64_t last) {
+  for (uint64_t seed = first; seed < last; ++seed) {
     std::mt19937_64 pick(seed);
     const int n = std::uniform_int_distribution<int>(1, 40)(pick);
     const int e = std::uniform_int_distribution<int>(0, 200)(pick);
     const int m = std::uniform_int_distribution<int>(0, 12)(pick);
     const int me = std::uniform_int_distribution<int>(0, 30)(pick);
-    expect_equivalent({"seeded", {n, e, m, m > 0 ? me : 0, 0.15}, 10, seed});
-    if (HasFatalFailure()) return;
+    expect_equivalent({"seeded", {n, e, m, m > 0 ? me : 0, 0.15}, 10, seed}, {}, formats);
+    if (::testing::Test::HasFatalFailure()) return;
   }
 }
 
+TEST(EngineEquivalence, ManySeeds) { many_seeds(hls::kDefaultFormats, 100, 140); }
+
 // The same vectors under +verilator+rand+reset+0, +1 and +2 (and two seeds
 // of the random policy): no output may depend on an unreset bit.
-TEST(EngineEquivalence, XRobustUnderAllResetPolicies) {
+void x_robust(const hls::Formats& formats) {
   const Case c{"x-robust", {30, 400, 20, 60, 0.1}, 15, 11};
   for (int policy : {0, 1, 2}) {
     for (int seed : {1, 7}) {
@@ -87,11 +96,86 @@ TEST(EngineEquivalence, XRobustUnderAllResetPolicies) {
       neural::RtlOptions options;
       options.rand_reset = policy;
       options.seed = seed;
-      expect_equivalent(c, options);
-      if (HasFatalFailure()) return;
+      expect_equivalent(c, options, formats);
+      if (::testing::Test::HasFatalFailure()) return;
       if (policy != 2) break;
     }
   }
+}
+
+TEST(EngineEquivalence, XRobustUnderAllResetPolicies) { x_robust(hls::kDefaultFormats); }
+
+// Away from the defaults: the V Q7.6 / K Q1.10 model against the HLS kernel
+// instantiated at the same formats.
+TEST(EngineEquivalenceNarrow, RandomNetworksMatchBitForBit) {
+  for (const Case& c : kCases) {
+    expect_equivalent(c, {}, kNarrow);
+    if (HasFatalFailure()) return;
+  }
+}
+
+TEST(EngineEquivalenceNarrow, FullCapacity) {
+  const Case c{"capacity", {hls::kMaxNeurons, hls::kMaxEntries - 1000, hls::kMaxMuscles, 1000, 0.05}, 3, 8};
+  expect_equivalent(c, {}, kNarrow);
+}
+
+TEST(EngineEquivalenceNarrow, ManySeeds) { many_seeds(kNarrow, 200, 230); }
+
+TEST(EngineEquivalenceNarrow, XRobustUnderAllResetPolicies) { x_robust(kNarrow); }
+
+// The stored widths at V Q7.6 (14 bits) and K Q1.10 (12 bits), in both twins:
+// each region keeps exactly its format's bits, the latch sits at bit 14, and
+// an entry's index field starts at bit 12.
+TEST(EngineHostPortNarrow, FieldWidthsFollowTheFormats) {
+  neural::RtlHostPort rtl({}, kNarrow);
+  hls::HlsHostPort golden(kNarrow);
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    port->write(address(hls::kRegionV, 3), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionV, 3)), 0x7FFFu);  // V[13:0] and the latch at bit 14
+    port->write(address(hls::kRegionIExt, 3), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionIExt, 3)), 0x3FFFu);
+    port->write(address(hls::kRegionKLeak, 3), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionKLeak, 3)), 0xFFFu);
+    port->write(address(hls::kRegionSigmoid, 3), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionSigmoid, 3)), 0xFFFu);
+    port->write(address(hls::kRegionTheta, 3), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionTheta, 3)), 0xFFFu);
+    port->write(address(hls::kRegionReg, hls::kRegEExc), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegEExc)), 0x3FFFu);
+    port->write(address(hls::kRegionReg, hls::kRegThetaMax), 0xFFFFFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegThetaMax)), 0xFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
+  }
+  // One neuron with a single excitatory self-entry of weight 1.0 (1024) on a
+  // table of 0.5 (512): S = 2^19, se = round(2^19 / 2^10) = 512 (0.5), and
+  // with V = 0, E_exc = 64 mV (4096), k_leak = 0: acc = 512 * 4096 = 2^21,
+  // V' = round(2^21 / 2^10) = 2048 = 32 mV. Hand-computed, for both twins.
+  auto c = std::make_unique<hls::EngineConfig>();
+  auto s = std::make_unique<hls::EngineState>();
+  c->n_neurons = 1;
+  c->e_exc = 64 << 6;
+  for (int32_t& x : c->sigmoid) x = 512;
+  c->entry[0] = hls::make_entry(kNarrow, hls::kKindExc, 0, 1024);
+  EXPECT_EQ(c->entry[0], (0u << 30) | (0u << 12) | 1024u);
+  c->row_end[0] = 1;
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    hls::load(*port, kNarrow, *c, *s);
+    port->step();
+    EXPECT_EQ(port->read(address(hls::kRegionV, 0)), 2048u);
+  }
+}
+
+TEST(EngineHostPortNarrow, UnbuiltFormatsAreRefused) {
+  EXPECT_EQ(neural::RtlHostPort::built_formats().front(), hls::kDefaultFormats);
+  try {
+    neural::RtlHostPort rtl({}, hls::Formats{4, 8});
+    ADD_FAILURE() << "an rtl port at V Q7.4 / K Q1.8 was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("V Q7.4 / K Q1.8"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("V Q7.6 / K Q1.10"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(hls::HlsHostPort(hls::Formats{3, 14}), std::invalid_argument);
+  EXPECT_THROW(hls::HlsHostPort(hls::Formats{8, 20}), std::invalid_argument);
 }
 
 TEST(EngineHostPort, IdentityCapacitiesAndAccessErrors) {

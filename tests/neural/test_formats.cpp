@@ -46,8 +46,10 @@ std::map<std::string, long long> read_svh(const std::string& path) {
 TEST(Formats, RtlTableMatchesCpp) {
   const auto rtl = read_svh(LOCKWORM_RTL_DIR "/lw_formats.svh");
   const std::map<std::string, long long> cpp = {
-      {"LwVWidth", kVWidth}, {"LwVFrac", kVFrac}, {"LwKWidth", kKWidth}, {"LwKFrac", kKFrac},
-      {"LwSWidth", kSWidth}, {"LwPWidth", kPWidth}, {"LwSigBits", kSigBits},
+      {"LwVInt", kVInt}, {"LwKInt", kKInt}, {"LwSInt", kSInt}, {"LwPInt", kPInt},
+      {"LwVFracDefault", kDefaultFormats.v_frac}, {"LwKFracDefault", kDefaultFormats.k_frac},
+      {"LwVFracMin", kVFracMin}, {"LwVFracMax", kVFracMax}, {"LwKFracMin", kKFracMin}, {"LwKFracMax", kKFracMax},
+      {"LwSigBits", kSigBits},
       {"LwMaxNeurons", kMaxNeurons}, {"LwMaxEntries", kMaxEntries}, {"LwMaxMuscles", kMaxMuscles},
       {"LwIndexBits", kIndexBits}, {"LwKindExc", kKindExc}, {"LwKindInh", kKindInh}, {"LwKindGap", kKindGap},
       {"LwAddrWidth", kAddrWidth},
@@ -69,6 +71,37 @@ TEST(Formats, RtlTableMatchesCpp) {
     EXPECT_EQ(it->second, value) << name;
   }
   EXPECT_EQ(kAddrWidth, kRegionShift + 4);
+}
+
+// lw_engine's parameter defaults are the table's defaults, and at them the
+// widths are the FPGA build's 16/16/32/32 bits.
+TEST(Formats, RtlParameterDefaultsMatch) {
+  std::ifstream in(LOCKWORM_RTL_DIR "/lw_engine.sv");
+  ASSERT_TRUE(in);
+  std::map<std::string, long long> params;
+  std::string text;
+  const std::string key = "parameter int ";
+  while (std::getline(in, text)) {
+    const auto at = text.find(key);
+    const auto eq = text.find('=');
+    if (at == std::string::npos || eq == std::string::npos) continue;
+    std::istringstream name_in(text.substr(at + key.size(), eq - at - key.size()));
+    std::string name;
+    name_in >> name;
+    params[name] = std::stoll(text.substr(eq + 1));
+  }
+  EXPECT_EQ(params["VFrac"], kDefaultFormats.v_frac);
+  EXPECT_EQ(params["KFrac"], kDefaultFormats.k_frac);
+  EXPECT_EQ(kVWidth, 16);
+  EXPECT_EQ(kKWidth, 16);
+  EXPECT_EQ(kSWidth, 32);
+  EXPECT_EQ(kPWidth, 32);
+  EXPECT_EQ(kVFrac, 8);
+  EXPECT_EQ(kKFrac, 14);
+  // The widest allowed entry: KWidth weight bits and the index stay below the kind.
+  EXPECT_LE((Formats{kVFracMax, kKFracMax}.k_width() + kIndexBits), 30);
+  // The V region word (V and the latch) and every K word fit the 32-bit bus.
+  EXPECT_LE((Formats{kVFracMax, kKFracMax}.v_width() + 1), 32);
 }
 
 TEST(Formats, SaturateNeverWraps) {
