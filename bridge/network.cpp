@@ -3,15 +3,17 @@
 #include <cmath>
 #include <sstream>
 
+#include "hls/lw_host_port.hpp"
+
 namespace lockworm::neural {
 namespace {
 
-constexpr double kVScale = double(1 << hls::kVFrac);
-constexpr double kKScale = double(1 << hls::kKFrac);
-constexpr double kVMax = ((1 << (hls::kVWidth - 1)) - 1) / kVScale;
-constexpr double kVMin = -(1 << (hls::kVWidth - 1)) / kVScale;
-constexpr double kKMax = ((1 << (hls::kKWidth - 1)) - 1) / kKScale;
-constexpr double kKMin = -(1 << (hls::kKWidth - 1)) / kKScale;
+double v_scale(const hls::Formats& f) { return std::ldexp(1.0, f.v_frac); }
+double k_scale(const hls::Formats& f) { return std::ldexp(1.0, f.k_frac); }
+double v_max(const hls::Formats& f) { return (std::ldexp(1.0, f.v_width() - 1) - 1.0) / v_scale(f); }
+double v_min(const hls::Formats& f) { return -std::ldexp(1.0, f.v_width() - 1) / v_scale(f); }
+double k_max(const hls::Formats& f) { return (std::ldexp(1.0, f.k_width() - 1) - 1.0) / k_scale(f); }
+double k_min(const hls::Formats& f) { return -std::ldexp(1.0, f.k_width() - 1) / k_scale(f); }
 
 std::string fmt(double x) {
   std::ostringstream s;
@@ -19,33 +21,37 @@ std::string fmt(double x) {
   return s.str();
 }
 
-int16_t checked_v(double mV, const std::string& what) {
-  if (!std::isfinite(mV) || mV < kVMin || mV > kVMax)
-    throw NetworkError(what + " = " + fmt(mV) + " mV is outside the V format (Q7.8): allowed " + fmt(kVMin) +
-                       " .. " + fmt(kVMax) + " mV");
-  return to_v(mV);
-}
-
-int16_t checked_k(double k, const std::string& what, const std::string& hint) {
-  if (!std::isfinite(k) || k < kKMin || k > kKMax)
-    throw NetworkError(what + " = " + fmt(k) + " is outside the K format (Q1.14): allowed " + fmt(kKMin) + " .. " +
-                       fmt(kKMax) + hint);
-  return to_k(k);
-}
+// Range checks that name the formats in use: "the V format (Q7.8)".
+struct Checker {
+  hls::Formats f;
+  int32_t v(double mV, const std::string& what) const {
+    if (!std::isfinite(mV) || mV < v_min(f) || mV > v_max(f))
+      throw NetworkError(what + " = " + fmt(mV) + " mV is outside the V format (Q" + std::to_string(hls::kVInt) +
+                         "." + std::to_string(f.v_frac) + "): allowed " + fmt(v_min(f)) + " .. " + fmt(v_max(f)) +
+                         " mV");
+    return to_v(mV, f);
+  }
+  int32_t k(double value, const std::string& what, const std::string& hint) const {
+    if (!std::isfinite(value) || value < k_min(f) || value > k_max(f))
+      throw NetworkError(what + " = " + fmt(value) + " is outside the K format (Q" + std::to_string(hls::kKInt) + "." +
+                         std::to_string(f.k_frac) + "): allowed " + fmt(k_min(f)) + " .. " + fmt(k_max(f)) + hint);
+    return to_k(value, f);
+  }
+};
 
 // Per-step gain of a conductance on a neuron: dt * g / C (nS, pF -> 1e3).
 double gain(double g_nS, double c_pF, double dt_s) { return dt_s * g_nS / c_pF * 1e3; }
 
 }  // namespace
 
-int16_t to_v(double mV) {
-  return static_cast<int16_t>(hls::saturate(static_cast<int64_t>(std::llround(mV * kVScale)), hls::kVWidth));
+int32_t to_v(double mV, const hls::Formats& f) {
+  return static_cast<int32_t>(hls::saturate(static_cast<int64_t>(std::llround(mV * v_scale(f))), f.v_width()));
 }
-int16_t to_k(double value) {
-  return static_cast<int16_t>(hls::saturate(static_cast<int64_t>(std::llround(value * kKScale)), hls::kKWidth));
+int32_t to_k(double value, const hls::Formats& f) {
+  return static_cast<int32_t>(hls::saturate(static_cast<int64_t>(std::llround(value * k_scale(f))), f.k_width()));
 }
-double from_v(int32_t v) { return v / kVScale; }
-double from_k(int32_t k) { return k / kKScale; }
+double from_v(int32_t v, const hls::Formats& f) { return v / v_scale(f); }
+double from_k(int32_t k, const hls::Formats& f) { return k / k_scale(f); }
 
 int Network::find(const std::string& name) const {
   for (std::size_t i = 0; i < neurons.size(); ++i)
@@ -53,7 +59,16 @@ int Network::find(const std::string& name) const {
   return -1;
 }
 
-CompiledNetwork compile(const Network& net, double dt_s) {
+CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) {
+  if (!hls::formats_allowed(f))
+    throw NetworkError("engine formats " + hls::format_name(f) + " are outside the allowed v_frac " +
+                       std::to_string(hls::kVFracMin) + ".." + std::to_string(hls::kVFracMax) + ", k_frac " +
+                       std::to_string(hls::kKFracMin) + ".." + std::to_string(hls::kKFracMax));
+  const Checker check{f};
+  const auto checked_v = [&check](double mV, const std::string& what) { return check.v(mV, what); };
+  const auto checked_k = [&check](double k, const std::string& what, const std::string& hint) {
+    return check.k(k, what, hint);
+  };
   const int n = static_cast<int>(net.neurons.size());
   if (n > hls::kMaxNeurons)
     throw NetworkError("network has " + std::to_string(n) + " neurons; the engine holds at most " +
@@ -64,7 +79,7 @@ CompiledNetwork compile(const Network& net, double dt_s) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw NetworkError("neural dt must be positive, got " + fmt(dt_s));
   const std::string dt_hint = "; use a smaller neural dt (now " + fmt(dt_s) + " s)";
 
-  CompiledNetwork out{std::make_unique<hls::EngineConfig>(), std::make_unique<hls::EngineState>(), 0};
+  CompiledNetwork out{std::make_unique<hls::EngineConfig>(), std::make_unique<hls::EngineState>(), 0, f};
   hls::EngineConfig& c = *out.config;
   hls::EngineState& s = *out.state;
   c.n_neurons = static_cast<uint16_t>(n);
@@ -79,10 +94,10 @@ CompiledNetwork compile(const Network& net, double dt_s) {
     throw NetworkError("sigmoid_slope_mV must be positive, got " + fmt(net.sigmoid_slope_mV));
 
   // The activation table: s at the centre of each 1-LSB-of-index bin of V.
-  const double bin_mV = double(1 << (hls::kVWidth - hls::kSigBits)) / kVScale;
+  const double bin_mV = std::ldexp(1.0, f.v_width() - hls::kSigBits) / v_scale(f);  // 1 mV at every v_frac
   for (int i = 0; i < hls::kSigmoidSize; ++i) {
     const double v = (i - hls::kSigmoidSize / 2 + 0.5) * bin_mV;
-    c.sigmoid[i] = to_k(1.0 / (1.0 + std::exp(-(v - net.sigmoid_half_mV) / net.sigmoid_slope_mV)));
+    c.sigmoid[i] = to_k(1.0 / (1.0 + std::exp(-(v - net.sigmoid_half_mV) / net.sigmoid_slope_mV)), f);
   }
 
   for (int i = 0; i < n; ++i) {
@@ -118,7 +133,7 @@ CompiledNetwork compile(const Network& net, double dt_s) {
     const double k = gain(syn.conductance_nS, post.capacitance_pF, dt_s);
     const int kind = syn.cls == SynapseClass::inhibitory ? hls::kKindInh : hls::kKindExc;
     rows[static_cast<std::size_t>(syn.post)].push_back(
-        hls::make_entry(kind, syn.pre, checked_k(k, who + ": gain dt*g/C", dt_hint)));
+        hls::make_entry(f, kind, syn.pre, checked_k(k, who + ": gain dt*g/C", dt_hint)));
     row_gain[static_cast<std::size_t>(syn.post)] += k;
   }
   for (const GapJunction& gap : net.gap) {
@@ -130,7 +145,7 @@ CompiledNetwork compile(const Network& net, double dt_s) {
       const std::string who = "gap junction " + nr.name + " - " + net.neurons[static_cast<std::size_t>(other)].name;
       const double k = gain(gap.conductance_nS, nr.capacitance_pF, dt_s);
       rows[static_cast<std::size_t>(self)].push_back(
-          hls::make_entry(hls::kKindGap, other, checked_k(k, who + ": gain dt*g/C", dt_hint)));
+          hls::make_entry(f, hls::kKindGap, other, checked_k(k, who + ": gain dt*g/C", dt_hint)));
       row_gain[static_cast<std::size_t>(self)] += k;
     }
   }
@@ -142,7 +157,7 @@ CompiledNetwork compile(const Network& net, double dt_s) {
                          "; allowed 0 .. " + std::to_string(net.muscle_count - 1));
     const std::string who = "neuromuscular junction " + net.neurons[static_cast<std::size_t>(j.neuron)].name;
     muscle_rows[static_cast<std::size_t>(j.muscle)].push_back(
-        hls::make_entry(hls::kKindExc, j.neuron, checked_k(j.weight, who + ": weight", "")));
+        hls::make_entry(f, hls::kKindExc, j.neuron, checked_k(j.weight, who + ": weight", "")));
   }
 
   int ptr = 0;
@@ -156,7 +171,7 @@ CompiledNetwork compile(const Network& net, double dt_s) {
   for (int i = 0; i < n; ++i) {
     c.row_end[i] = append(rows[static_cast<std::size_t>(i)]);
     // The engine sums each target's gains in K; beyond its range they saturate.
-    if (row_gain[static_cast<std::size_t>(i)] > kKMax) ++out.saturating_targets;
+    if (row_gain[static_cast<std::size_t>(i)] > k_max(f)) ++out.saturating_targets;
   }
   for (int m = 0; m < net.muscle_count; ++m) c.muscle_row_end[m] = append(muscle_rows[static_cast<std::size_t>(m)]);
   return out;

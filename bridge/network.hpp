@@ -76,19 +76,23 @@ struct NetworkError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The engine image for neural step `dt_s`, with every neuron at rest.
+// The engine image for neural step `dt_s` at the engine's formats, with every
+// neuron at rest. A gain or potential outside its format is an error; a gain
+// that rounds to zero at few fraction bits is not (that is the accuracy the
+// formats trade away).
 struct CompiledNetwork {
   std::unique_ptr<hls::EngineConfig> config;
   std::unique_ptr<hls::EngineState> state;
   int saturating_targets = 0;  // neurons whose summed per-step gains exceed K (their sums saturate)
+  hls::Formats formats;
 };
-CompiledNetwork compile(const Network& network, double dt_s);
+CompiledNetwork compile(const Network& network, double dt_s, const hls::Formats& formats = hls::kDefaultFormats);
 
 // Conversions between physical values and the engine's formats (round to
 // nearest, saturating).
-int16_t to_v(double mV);
-int16_t to_k(double value);
-double from_v(int32_t v);
-double from_k(int32_t k);
+int32_t to_v(double mV, const hls::Formats& formats = hls::kDefaultFormats);
+int32_t to_k(double value, const hls::Formats& formats = hls::kDefaultFormats);
+double from_v(int32_t v, const hls::Formats& formats = hls::kDefaultFormats);
+double from_k(int32_t k, const hls::Formats& formats = hls::kDefaultFormats);
 
 }  // namespace lockworm::neural

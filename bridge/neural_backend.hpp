@@ -66,10 +66,13 @@ class NeuralBackend {
 };
 
 // A fixed-point engine (rtl or hls) behind its host port: the compiled image
-// is loaded through the port as a real FPGA would be configured.
+// is loaded through the port as a real FPGA would be configured. `formats`
+// must be those the port's engine is built at (the network is compiled to
+// them, and the words read back are decoded with them).
 class FixedPointBackend final : public NeuralBackend {
  public:
-  FixedPointBackend(std::string name, std::unique_ptr<hls::HostPort> port, const Network& network, double dt_s);
+  FixedPointBackend(std::string name, std::unique_ptr<hls::HostPort> port, const Network& network, double dt_s,
+                    const hls::Formats& formats = hls::kDefaultFormats);
   std::string name() const override { return name_; }
   int neuron_count() const override { return neurons_; }
   int muscle_count() const override { return muscles_; }
@@ -86,15 +89,17 @@ class FixedPointBackend final : public NeuralBackend {
   void restore(const EngineSnapshot& snapshot) override;
 
   hls::HostPort& port() { return *port_; }
+  const hls::Formats& formats() const { return formats_; }
 
  private:
   std::string name_;
+  hls::Formats formats_;
   std::unique_ptr<hls::HostPort> port_;
   int neurons_ = 0;
   int muscles_ = 0;
   std::vector<int32_t> drive_;       // V words last written
   std::vector<uint32_t> v_words_;    // after the last step
-  std::vector<int16_t> theta_words_;
+  std::vector<int32_t> theta_words_;  // sign-extended
   uint32_t cycles_ = 0;
   int64_t saturations_ = 0;
 };

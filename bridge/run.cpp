@@ -99,7 +99,9 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
   neural::RtlOptions ro;
   ro.trace_fst = options.trace_fst;
   ro.tracing = false;  // configuration is not part of the window
-  rig->backend = neural::make_backend(backend, rig->circuit.network, nd.neural_dt, ro);
+  rig->backend = nd.engine_formats
+                     ? neural::make_backend(backend, rig->circuit.network, nd.neural_dt, *nd.engine_formats, ro)
+                     : neural::make_backend(backend, rig->circuit.network, nd.neural_dt, ro);
   rig->rtl = neural::rtl_port(*rig->backend);
   neural::SensoryParams sp;
   sp.stretch_gain_mV = nd.stretch_gain_mV;
@@ -478,6 +480,9 @@ std::string run_backend(const Scene& scene, const RunOptions& options) {
     throw SceneError("--trace: cannot be combined with --checkpoint-every (a waveform cannot be resumed)");
   if (!(options.checkpoint_every >= 0.0) || !std::isfinite(options.checkpoint_every))
     throw SceneError("--checkpoint-every: must be a positive number of simulated seconds");
+  if (nd.engine_formats && !options.backend.empty())
+    if (const std::string why = neural::formats_error(options.backend, *nd.engine_formats); !why.empty())
+      throw SceneError("--backend " + options.backend + ": " + scene.source + " sets driver.engine_formats; " + why);
   return options.backend.empty() ? nd.backend : options.backend;
 }
 

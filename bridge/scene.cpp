@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "bridge/backends.hpp"
 #include "bridge/obstacles.hpp"
 
 namespace lockworm::bridge {
@@ -274,6 +275,16 @@ Scene parse_scene(const json& document, const std::string& name) {
       nd.enabled = true;
       nd.circuit = d.choice("circuit", nd.circuit, {"motor-circuit", "connectome"});
       nd.backend = d.choice("backend", nd.backend, {"rtl", "hls", "float"});
+      if (d.has("engine_formats")) {
+        Reader q = d.child("engine_formats");
+        hls::Formats f;
+        f.v_frac = q.integer("v_frac_bits", f.v_frac, hls::kVFracMin, hls::kVFracMax);
+        f.k_frac = q.integer("k_frac_bits", f.k_frac, hls::kKFracMin, hls::kKFracMax);
+        q.finish();
+        if (const std::string why = neural::formats_error(nd.backend, f); !why.empty())
+          d.fail(d.key_path("engine_formats"), why + " (driver.backend is " + nd.backend + ")");
+        nd.engine_formats = f;
+      }
       const std::string command = d.choice("command", "forward", {"forward", "backward", "none"});
       nd.command = command == "forward" ? 1 : command == "backward" ? -1 : 0;
       nd.neural_dt = d.number("neural_dt_s", p.dt, 1e-5, 0.1, "1e-5..0.1 s, a whole multiple of solver.dt_s");

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 
 #include "bridge/circuits.hpp"
 #include "bridge/stimuli.hpp"
+#include "hls/lw_formats.hpp"
 #include "physics/body.hpp"
 #include "physics/params.hpp"
 #include "physics/sine_driver.hpp"
@@ -36,6 +38,10 @@ struct NeuralDriver {
   bool enabled = false;
   std::string circuit = "motor-circuit";  // motor-circuit | connectome
   std::string backend = "rtl";            // rtl | hls | float
+  // driver.engine_formats: the fixed-point fraction bits of V and K; unset
+  // means the defaults (V Q7.8 / K Q1.14). Any allowed setting on hls; rtl
+  // only at the defaults; never on float.
+  std::optional<hls::Formats> engine_formats;
   int command = 1;                        // +1 forward (AVB), -1 backward (AVA), 0 none
   double neural_dt = 1e-3;                // s, a whole multiple of solver.dt_s
   double muscle_gain = 2000.0;            // physics theta per unit engine theta

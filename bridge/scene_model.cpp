@@ -111,9 +111,12 @@ std::vector<std::string> explain_scene(const Scene& scene) {
   }
   const NeuralDriver& nd = scene.neural;
   const neural::Circuit circuit = scene_circuit(scene);
-  const neural::CompiledNetwork compiled = neural::compile(circuit.network, nd.neural_dt);
+  const neural::CompiledNetwork compiled =
+      neural::compile(circuit.network, nd.neural_dt, nd.engine_formats.value_or(hls::kDefaultFormats));
   const int entries = hls::entries_visited(*compiled.config);
-  s << nd.circuit << " on " << nd.backend << ": " << circuit.network.neurons.size() << " neurons, " << entries
+  s << nd.circuit << " on " << nd.backend;
+  if (nd.engine_formats) s << " at " << hls::format_name(*nd.engine_formats);
+  s << ": " << circuit.network.neurons.size() << " neurons, " << entries
     << " connection entries, " << circuit.network.muscle_count << " muscles; " << hls::step_cycles(*compiled.config)
     << " engine cycles per neural step of " << nd.neural_dt << " s";
   line("neural engine", s);

@@ -33,6 +33,10 @@ lockworm_test(test_formats SOURCES neural/test_formats.cpp LIBS lockworm_hls LAB
 target_compile_definitions(test_formats PRIVATE LOCKWORM_RTL_DIR="${LOCKWORM_RTL_DIR}")
 lockworm_test(test_engine  SOURCES neural/test_engine.cpp  LIBS lockworm_rtl lockworm_test_support LABELS unit)
 lockworm_test(test_network SOURCES neural/test_network.cpp LIBS lockworm_neural LABELS unit)
+# The fixed-point widths as a parameter: quantisation, the backend factory,
+# rtl vs hls at V Q7.6 / K Q1.10, the scene key driver.engine_formats.
+lockworm_test(test_engine_formats SOURCES neural/test_engine_formats.cpp
+              LIBS lockworm_bridge lockworm_neural lockworm_rtl LABELS unit)
 lockworm_test(test_float_backend SOURCES neural/test_float_backend.cpp LIBS lockworm_neural LABELS unit)
 lockworm_test(test_connectome SOURCES neural/test_connectome.cpp LIBS lockworm_neural lockworm_physics LABELS unit)
 lockworm_test(test_engine_connectome SOURCES neural/test_engine_connectome.cpp
