@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kFormat = "lockworm-checkpoint";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: the energy guard's scale in the body state
 
 nlohmann::json vec(const physics::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -38,6 +38,7 @@ nlohmann::json to_json(const physics::State& s) {
           {"contact_surfaces", s.contact_surfaces},
           {"contact_impulse", vec(s.contact_impulse)},
           {"free_motion_guess", vec(s.free_motion_guess)},
+          {"energy_scale", s.energy_scale},
           {"linear_iterations", s.linear_iterations},
           {"contact_sweeps", s.contact_sweeps},
           {"contact_converged", s.contact_converged}};
@@ -54,6 +55,7 @@ physics::State state_from_json(const nlohmann::json& j, int node_count, const st
   s.contact_surfaces = j.at("contact_surfaces").get<std::vector<int>>();
   s.contact_impulse = vec_from(j.at("contact_impulse"));
   s.free_motion_guess = vec_from(j.at("free_motion_guess"));
+  s.energy_scale = j.at("energy_scale").get<double>();
   s.linear_iterations = j.at("linear_iterations").get<int>();
   s.contact_sweeps = j.at("contact_sweeps").get<int>();
   s.contact_converged = j.at("contact_converged").get<bool>();

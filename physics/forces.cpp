@@ -92,10 +92,15 @@ void assemble_forces(const Model& model, const VecX& x, const VecX& v, const Vec
   }
 }
 
+double gravity_energy(const Model& model, const VecX& x) {
+  double e = 0.0;
+  for (int i = 0; i < model.node_count(); ++i) e -= model.mass()[3 * i] * model.params().gravity.dot(node(x, i));
+  return e;
+}
+
 double potential_energy(const Model& model, const VecX& x, const VecX& theta) {
   const ModelParams& p = model.params();
-  double e = 0.0;
-  for (int i = 0; i < model.node_count(); ++i) e -= model.mass()[3 * i] * p.gravity.dot(node(x, i));
+  double e = gravity_energy(model, x);
   for (const Spring& s : model.geometry().springs) {
     e += spring_energy(passive_law(p, s), x, s.a, s.b);
     if (is_muscle(s)) e += spring_energy(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b);

@@ -23,6 +23,8 @@ void assemble_forces(const Model& model, const VecX& x, const VecX& v, const Vec
 
 // Conservative energy (springs, active muscles, FEM, gravity) and kinetic energy.
 double potential_energy(const Model& model, const VecX& x, const VecX& theta);
+// The gravity part of potential_energy (its zero at z = 0).
+double gravity_energy(const Model& model, const VecX& x);
 double kinetic_energy(const Model& model, const VecX& v);
 
 }  // namespace lockworm::physics

@@ -3,7 +3,9 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 #include "physics/contact.hpp"
 #include "physics/contact_operator.hpp"
@@ -113,6 +115,8 @@ struct Stepper::Workspace {
   // that to tens.
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
   VecX kv, rhs, dv;
+  VecX x_end, v_end;  // the step's end, for the energy guard
+  double weight = 0.0;  // N: the body's, for the energy guard's floor
   ContactProblem contact;
   ContactOperatorWork contact_work;
   std::vector<int> warm_slot;  // per node: its first index in last step's contact list, or -1
@@ -120,7 +124,9 @@ struct Stepper::Workspace {
   std::vector<int> near_obstacles;  // obstacles the body can reach this step
 };
 
-Stepper::Stepper(const Model& model) : model_(model), work_(std::make_unique<Workspace>()) {}
+Stepper::Stepper(const Model& model) : model_(model), work_(std::make_unique<Workspace>()) {
+  work_->weight = model.mass().sum() / 3.0 * model.params().gravity.norm();
+}
 Stepper::~Stepper() = default;
 
 namespace {
@@ -146,6 +152,16 @@ void select_near_obstacles(const std::vector<Obstacle>& obstacles, const VecX& x
   reach *= dt;
   for (std::size_t k = 0; k < obstacles.size(); ++k)
     if (box_gap_lower_bound(obstacles[k], lo, hi) <= reach + margin + kSlack) near.push_back(static_cast<int>(k));
+}
+
+// A nanometre: far below the contact stage's resolution (penetration up to
+// ~1 um, tests/stability), far above round-off.
+constexpr double kEnergyGuardFloor = 1e-9;  // m
+
+std::string scientific(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
 }
 
 void check_state(const Model& model, const State& s) {
@@ -175,6 +191,12 @@ void Stepper::step(State& s) {
   const bool direct = p.integrator == IntegratorKind::implicit_euler_cholmod;
 
   assemble_forces(m, s.x, s.v, s.theta, implicit, w.forces);
+  // The energy guard's start: total energy at this step's activations.
+  double energy_start = 0.0;
+  if (implicit) {
+    energy_start = potential_energy(m, s.x, s.theta) + kinetic_energy(m, s.v);
+    s.energy_scale = std::max(s.energy_scale, energy_start - gravity_energy(m, s.x));
+  }
 
   // Free motion: A dv = rhs.
   VecX& dv = w.dv;
@@ -214,6 +236,13 @@ void Stepper::step(State& s) {
       w.cg.compute(w.matrix);
       if (s.free_motion_guess.size() != dofs) s.free_motion_guess = VecX::Zero(dofs);
       dv = w.cg.solveWithGuess(w.rhs, s.free_motion_guess);
+      // A solve stopped by the iteration cap is not the step's solution.
+      if (w.cg.info() != Eigen::Success)
+        throw DivergenceError(s.step, s.time, -1,
+                              "conjugate gradients did not converge in " + std::to_string(w.cg.iterations()) +
+                                  " iterations (relative residual " + scientific(w.cg.error()) +
+                                  " > cg_tolerance " + scientific(p.cg_tolerance) +
+                                  "); raise cg_max_iterations or use implicit-euler-cholmod");
       s.free_motion_guess = dv;
       s.linear_iterations = static_cast<int>(w.cg.iterations());
     }
@@ -308,6 +337,34 @@ void Stepper::step(State& s) {
     s.contact_sweeps = 0;
     s.contact_converged = true;
   }
+  // The energy guard. Over the step theta is fixed, springs, FEM and gravity
+  // conserve, dashpots and drag dissipate and the contact impulses cannot
+  // do positive work, so an exact backward-Euler step does not gain energy.
+  // The linearised one can: a spring that turns or enters its stiff branch
+  // within the step (measured: at a stiffness ratio of 1e4 the first step
+  // gains 3x the body's energy; everywhere else in tests/stability at most
+  // 5e-4 of it). The allowance adds the round-off of the energies
+  // themselves, and the body's weight times kEnergyGuardFloor: the contact
+  // stage's impulses satisfy their conditions only to its tolerance, and on
+  // a body with no elastic energy yet (a lone particle against a pillar:
+  // 1.7e-26 J) that residue is all there is. Positions, velocities and
+  // contacts stay as before the step.
+  if (implicit) {
+    w.v_end = s.v + dv;
+    w.x_end = s.x + dt * w.v_end;
+    const double energy_end = potential_energy(m, w.x_end, s.theta) + kinetic_energy(m, w.v_end);
+    const double gain = energy_end - energy_start;
+    const double round_off = 1e-12 * (std::abs(gravity_energy(m, w.x_end)) + std::abs(energy_end)) +
+                             w.weight * kEnergyGuardFloor;
+    if (!(gain <= p.energy_tolerance * s.energy_scale + round_off))
+      throw DivergenceError(s.step, s.time, -1,
+                            "the implicit step gained " + scientific(gain) + " J of energy, " +
+                                scientific(gain / s.energy_scale) + " of the run's largest energy (energy_tolerance " +
+                                scientific(p.energy_tolerance) +
+                                "); its one linearisation missed a spring that turned or stiffened sharply "
+                                "within the step: try a smaller dt or softer springs");
+  }
+
   s.contact_nodes = std::move(nodes);
   s.contact_surfaces = w.surfaces;
   s.contact_impulse = std::move(impulse);

@@ -38,6 +38,10 @@ struct State {
   // step. Kept in the state, not the stepper, so that a state restored from
   // a checkpoint continues exactly as the uninterrupted run.
   VecX free_motion_guess;
+  // The largest elastic plus kinetic energy at the start of a step so far
+  // (J): the scale of the implicit steps' energy guard (params.hpp), kept
+  // here for the same reason.
+  double energy_scale = 0.0;
 
   // Diagnostics of the last step.
   int linear_iterations = 0;  // CG iterations of the free motion (0 for direct solves)

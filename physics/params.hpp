@@ -84,6 +84,13 @@ struct ModelParams {
   double dt = 1.0e-3;             // s
   double cg_tolerance = 1e-10;    // relative residual of each CG solve
   int cg_max_iterations = 2000;
+  // Energy guard of the implicit steps (integrator.cpp): within one step the
+  // activations are fixed and every other force conserves or dissipates,
+  // so the total energy may not grow. A step whose energy grows by more
+  // than this fraction of the largest elastic plus kinetic energy of the run
+  // so far stops the run (the step is linearised once, and a spring that
+  // turns or stiffens sharply within it is what that misses).
+  double energy_tolerance = 1e-2;
 
   // Divergence guard: a node faster than this, or farther than
   // max_distance from the origin, or any NaN/Inf, stops the run.

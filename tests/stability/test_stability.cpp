@@ -29,11 +29,7 @@ namespace {
 
 using physics::IntegratorKind;
 
-// known_energy_gain: a cell that completes with finite state and no
-// penetration but where the energy balance is known to fail (the step is
-// linearised once, see docs/tradeoffs.md "Stable region"); its energy excess
-// is printed, not asserted, and everything else is checked as usual.
-enum class Expect { either, completes, diverges, known_energy_gain };
+enum class Expect { either, completes, diverges };
 
 struct Case {
   Cell cell;
@@ -105,18 +101,20 @@ std::vector<Case> full_matrix() {
       cases.push_back(c);
     }
     // Stiffness ratios: k2 / k1 of the biphasic springs (the presets use
-    // 100), and ring springs over muscle springs (2 in the presets). The
-    // implicit steps gain energy from 1e4 on (known_energy_gain: a spring
-    // crossing into its stiff branch within one step, which the once-
-    // linearised step does not see); 1e3 still holds the balance.
+    // 100), and ring springs over muscle springs (2 in the presets). From
+    // 1e4 on, the once-linearised implicit step gains several times the
+    // body's energy in its first step (a spring turning or crossing into its
+    // stiff branch within the step), and the energy guard stops it there
+    // (EnergyGuard below shows the gain it prevents); 1e3 still holds the
+    // balance.
     for (double ratio : {1e3, 1e4, 1e6}) {
       const std::string tag = ratio == 1e3 ? "1e3" : ratio == 1e4 ? "1e4" : "1e6";
-      const Expect known = implicit(k) && ratio >= 1e4 ? Expect::known_energy_gain : Expect::either;
-      Case c{base(k, "biphasic_ratio_" + tag), known};  // k2 = ratio x k1 beyond the threshold
+      const Expect stiff = implicit(k) && ratio >= 1e4 ? Expect::diverges : Expect::either;
+      Case c{base(k, "biphasic_ratio_" + tag), stiff};  // k2 = ratio x k1 beyond the threshold
       c.cell.params.ring.k2 = ratio * c.cell.params.ring.k1;
       c.cell.params.muscle.k2 = ratio * c.cell.params.muscle.k1;
       cases.push_back(c);
-      Case r{base(k, "ring_over_muscle_" + tag), known};  // ring springs ratio x the muscles
+      Case r{base(k, "ring_over_muscle_" + tag), stiff};  // ring springs ratio x the muscles
       r.cell.params.ring.k1 = ratio * r.cell.params.muscle.k1;
       r.cell.params.ring.k2 = r.cell.params.ring.k1;
       cases.push_back(r);
@@ -152,6 +150,10 @@ std::vector<Case> full_matrix() {
       // whether the step is sound.
       if (rings * per_ring > 1000) c.cell.max_steps = 20;
       if (implicit(k)) c.expect = Expect::completes;
+      // The largest body is beyond CG's default 2000 iterations: its first
+      // solve stops at a relative residual of 2.6e-4 (asked: 1e-10), and the
+      // step stops with the error rather than use it.
+      if (k == IntegratorKind::implicit_euler_cg && rings * per_ring > 1000) c.expect = Expect::diverges;
       cases.push_back(c);
     }
   }
@@ -219,11 +221,7 @@ void check(const Case& c) {
   if (r.completed) {
     EXPECT_NE(c.expect, Expect::diverges) << "expected a clean divergence";
     EXPECT_LE(r.max_penetration, kPenetrationTolerance) << "floor penetration beyond tolerance";
-    if (c.expect == Expect::known_energy_gain) {
-      std::cout << "KNOWN LIMITATION " << cell.name << ": energy excess " << r.max_energy_excess
-                << " of the energy scale (not asserted; docs/tradeoffs.md)" << std::endl;
-      testing::Test::RecordProperty("known_energy_excess", std::to_string(r.max_energy_excess));
-    } else if (r.energy_balance_checked)
+    if (r.energy_balance_checked)
       EXPECT_LE(r.max_energy_excess, kEnergyTolerance) << "energy grew beyond the work of the muscles";
     else
       EXPECT_LT(r.energy_growth, 2.0) << "energy grows from the first half of the run to the second";
@@ -247,6 +245,48 @@ class StabilityFast : public testing::TestWithParam<Case> {};
 class StabilityFull : public testing::TestWithParam<Case> {};
 TEST_P(StabilityFast, CompletesBoundedOrDivergesCleanly) { check(GetParam()); }
 TEST_P(StabilityFull, CompletesBoundedOrDivergesCleanly) { check(GetParam()); }
+
+// The energy guard against the independent balance: the stiff cells it
+// stops really do gain energy when it is switched off (a tolerance no step
+// reaches), by far more than the balance's tolerance, so the stop is not a
+// false alarm; and with it on, the error names the gain.
+TEST(EnergyGuard, StopsOnlyStepsThatGainEnergy) {
+  for (IntegratorKind k : {IntegratorKind::implicit_euler_cholmod, IntegratorKind::implicit_euler_cg}) {
+    Cell cell = base(k, "ring_over_muscle_1e4");
+    cell.params.ring.k1 = 1e4 * cell.params.muscle.k1;
+    cell.params.ring.k2 = cell.params.ring.k1;
+    cell.max_steps = 20;
+    const CellResult guarded = run_cell(cell);
+    EXPECT_FALSE(guarded.completed) << cell.name;
+    EXPECT_EQ(guarded.divergence_step, 0);
+    EXPECT_NE(guarded.divergence.find("the implicit step gained"), std::string::npos) << guarded.divergence;
+    EXPECT_NE(guarded.divergence.find("energy_tolerance"), std::string::npos) << guarded.divergence;
+
+    cell.params.energy_tolerance = 1e9;
+    const CellResult unguarded = run_cell(cell);
+    ASSERT_TRUE(unguarded.completed) << unguarded.divergence;
+    EXPECT_GT(unguarded.max_energy_excess, 10 * kEnergyTolerance) << cell.name;
+  }
+}
+
+// A CG solve cut off by cg_max_iterations stops the step with the error
+// (it used to be taken as the solution); with enough iterations the same
+// cell completes.
+TEST(CgConvergence, ACutOffSolveIsAnError) {
+  Cell cell = base(IntegratorKind::implicit_euler_cg, "cg_cap");
+  cell.max_steps = 5;
+  // On 4 nodes per ring the incomplete-Cholesky preconditioner is close to
+  // exact (one iteration); on 12 the first solve takes 580.
+  cell.params.body.nodes_per_ring = 12;
+  cell.params.cg_max_iterations = 50;
+  const CellResult cut = run_cell(cell);
+  EXPECT_FALSE(cut.completed);
+  EXPECT_EQ(cut.divergence_step, 0);
+  EXPECT_NE(cut.divergence.find("conjugate gradients did not converge in 50 iterations"), std::string::npos)
+      << cut.divergence;
+  cell.params.cg_max_iterations = 2000;
+  EXPECT_TRUE(run_cell(cell).completed);
+}
 
 std::string case_name(const testing::TestParamInfo<Case>& info) { return info.param.cell.name; }
 INSTANTIATE_TEST_SUITE_P(Matrix, StabilityFast, testing::ValuesIn(fast_subset()), case_name);
