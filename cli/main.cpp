@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "bridge/run.hpp"
@@ -56,6 +57,11 @@ void print_result(const lockworm::bridge::RunSummary& s, const std::string& out_
             << s.gait.wavelength_body_lengths << " body lengths\n"
             << "results: " << out_dir << "/summary.json, " << out_dir << "/trajectory.csv, " << out_dir
             << "/report.html\n";
+  // The process's high-water mark (Linux reports it in KiB): the whole run,
+  // outputs held in memory until the end included.
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0)
+    std::cout << "peak memory " << static_cast<double>(usage.ru_maxrss) / 1024.0 << " MiB\n";
   if (s.backend == "rtl")  // as ibex's Verilator harness does
     std::cout << "rtl: " << s.engine_cycles << " engine cycles simulated (" << s.cycles_per_step
               << " per neural step) in " << s.wall_seconds << " s wall time with the physics: "

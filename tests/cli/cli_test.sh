@@ -78,6 +78,7 @@ check "same neural scene twice gives identical files" "diff -r '$work/n-rtl' '$w
 # The end of an rtl run reports cycles, wall time and cycles per second.
 "$bin" run "$data/neural-short.json" --out "$work/n-rtl3" --backend rtl >"$work/stdout" 2>&1
 check "rtl run prints engine cycles" "grep -q 'engine cycles simulated' '$work/stdout'"
+check "a run prints its peak memory" "grep -Eq '^peak memory [0-9.]+ MiB$' '$work/stdout'"
 # A waveform for a window only.
 "$bin" run "$data/neural-short.json" --out "$work/n-tr" --backend rtl -q --trace "$work/w.fst" --trace-window 0.01:0.02
 check "--trace writes the FST" "[ -s '$work/w.fst' ] && [ ! -e '$work/w.fst.partial' ]"
