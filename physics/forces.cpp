@@ -109,6 +109,13 @@ double potential_energy(const Model& model, const VecX& x, const VecX& theta) {
   return e;
 }
 
+double muscle_energy_capacity(const Model& model) {
+  double e = 0.0;
+  for (const Spring& s : model.geometry().springs)
+    if (is_muscle(s)) e += muscle_law(model, s, 1.0).energy(s.rest_length);
+  return e;
+}
+
 double kinetic_energy(const Model& model, const VecX& v) {
   return 0.5 * v.dot(model.mass().cwiseProduct(v));
 }

@@ -25,6 +25,9 @@ void assemble_forces(const Model& model, const VecX& x, const VecX& v, const Vec
 double potential_energy(const Model& model, const VecX& x, const VecX& theta);
 // The gravity part of potential_energy (its zero at z = 0).
 double gravity_energy(const Model& model, const VecX& x);
+// The energy the muscles hold at full activation (theta = 1) with every
+// muscle at its rest length: the actuated body's own energy scale.
+double muscle_energy_capacity(const Model& model);
 double kinetic_energy(const Model& model, const VecX& v);
 
 }  // namespace lockworm::physics

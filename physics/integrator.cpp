@@ -117,6 +117,7 @@ struct Stepper::Workspace {
   VecX kv, rhs, dv;
   VecX x_end, v_end;  // the step's end, for the energy guard
   double weight = 0.0;  // N: the body's, for the energy guard's floor
+  double muscle_capacity = 0.0;  // J: the energy guard's smallest scale (muscle_energy_capacity)
   ContactProblem contact;
   ContactOperatorWork contact_work;
   std::vector<int> warm_slot;  // per node: its first index in last step's contact list, or -1
@@ -126,6 +127,7 @@ struct Stepper::Workspace {
 
 Stepper::Stepper(const Model& model) : model_(model), work_(std::make_unique<Workspace>()) {
   work_->weight = model.mass().sum() / 3.0 * model.params().gravity.norm();
+  work_->muscle_capacity = model.is_worm() ? muscle_energy_capacity(model) : 0.0;
 }
 Stepper::~Stepper() = default;
 
@@ -343,7 +345,11 @@ void Stepper::step(State& s) {
   // The linearised one can: a spring that turns or enters its stiff branch
   // within the step (measured: at a stiffness ratio of 1e4 the first step
   // gains 3x the body's energy; everywhere else in tests/stability at most
-  // 5e-4 of it). The allowance adds the round-off of the energies
+  // 5e-4 of it). The scale is at least the muscles' energy at full
+  // activation: a run starts from a relaxed body whose energy is all but
+  // zero, and the first contacts of a body settling on the floor then move
+  // a few 1e-14 J (measured with FEM off, against 1e-10 J once it crawls).
+  // The allowance adds the round-off of the energies
   // themselves, and the body's weight times kEnergyGuardFloor: the contact
   // stage's impulses satisfy their conditions only to its tolerance, and on
   // a body with no elastic energy yet (a lone particle against a pillar:
@@ -356,10 +362,11 @@ void Stepper::step(State& s) {
     const double gain = energy_end - energy_start;
     const double round_off = 1e-12 * (std::abs(gravity_energy(m, w.x_end)) + std::abs(energy_end)) +
                              w.weight * kEnergyGuardFloor;
-    if (!(gain <= p.energy_tolerance * s.energy_scale + round_off))
+    const double scale = std::max(s.energy_scale, w.muscle_capacity);
+    if (!(gain <= p.energy_tolerance * scale + round_off))
       throw DivergenceError(s.step, s.time, -1,
                             "the implicit step gained " + scientific(gain) + " J of energy, " +
-                                scientific(gain / s.energy_scale) + " of the run's largest energy (energy_tolerance " +
+                                scientific(gain / scale) + " of the run's largest energy (energy_tolerance " +
                                 scientific(p.energy_tolerance) +
                                 "); its one linearisation missed a spring that turned or stiffened sharply "
                                 "within the step: try a smaller dt or softer springs");
