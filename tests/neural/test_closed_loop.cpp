@@ -5,6 +5,8 @@
 // and backward.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -146,11 +148,16 @@ TEST(ClosedLoop, SameBackendTwiceIsBitIdentical) {
 // bend up (they copy it) and the dorsal ones down.
 TEST(SensoryEncoder, StretchSignsFollowTheBend) {
   World w(Kind::hls, motor_circuit());
+  // The ventral muscles contract, ramped up over 0.1 s: switched on at full
+  // strength in one step, the body's first step gains 1.6 times its energy
+  // and the stepper's energy guard stops it (docs/physics.md).
   w.state.theta = physics::VecX::Zero(physics::kMuscleCount);
-  for (int m = 0; m < physics::kMuscleCount; ++m)
-    if (physics::muscle_quadrant(m) == physics::Quadrant::vl || physics::muscle_quadrant(m) == physics::Quadrant::vr)
-      w.state.theta[m] = 10.0;
-  for (int k = 0; k < 300; ++k) w.stepper.step(w.state);
+  for (int k = 0; k < 300; ++k) {
+    for (int m = 0; m < physics::kMuscleCount; ++m)
+      if (physics::muscle_quadrant(m) == physics::Quadrant::vl || physics::muscle_quadrant(m) == physics::Quadrant::vr)
+        w.state.theta[m] = 10.0 * std::min(1.0, (k + 1) / 100.0);
+    w.stepper.step(w.state);
+  }
   std::vector<double> dorsal, ventral;
   w.encoder.segment_strain(w.state, dorsal, ventral);
   const std::size_t mid = dorsal.size() / 2;
