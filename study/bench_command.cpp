@@ -13,7 +13,7 @@ std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app) {
   StudyOptions& o = c->options;
   c->tradeoffs->add_option("--scene", o.scene, "Neural scene to study (default scenes/crawl-neural.json)");
   c->tradeoffs->add_flag("--quick", o.quick, "A few settings at tiny durations (tests)");
-  c->tradeoffs->add_option("--duration", o.duration, "Simulated seconds per run (default 4, --quick 0.5)")
+  c->tradeoffs->add_option("--duration", o.duration, "Simulated seconds per run (default 6, --quick 0.5)")
       ->check(CLI::PositiveNumber);
   c->tradeoffs->add_option("--csv", o.csv, "CSV output (default docs/tradeoffs.csv)");
   c->tradeoffs->add_option("--svg", o.svg, "Pareto plot output (default docs/tradeoffs.svg)");

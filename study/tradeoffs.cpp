@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bridge/backends.hpp"
+#include "hls/lw_host_port.hpp"
 #include "bridge/closed_loop.hpp"
 #include "bridge/scene_model.hpp"
 #include "physics/gait.hpp"
@@ -43,6 +44,8 @@ struct Knobs {
   int nodes_per_ring = 4;
   FemMode fem = FemMode::corotational;
   int contact_iterations = 100;
+  // The fixed-point engine's word widths (hls only); none: the defaults.
+  std::optional<hls::Formats> formats;
 };
 
 struct Setting {
@@ -77,6 +80,9 @@ std::vector<Setting> settings(bool quick) {
     Knobs hls = ref;
     hls.backend = "hls";
     s.push_back({"neural backend", "hls", hls});
+    Knobs narrow = hls;
+    narrow.formats = hls::Formats{.v_frac = 4, .k_frac = 8};
+    s.push_back({"word widths", "hls " + hls::format_name(*narrow.formats), narrow});
     Knobs off = ref;
     off.fem = FemMode::off;
     s.push_back({"FEM", "fem off", off});
@@ -120,6 +126,14 @@ std::vector<Setting> settings(bool quick) {
     Knobs k = ref;
     k.backend = b;
     s.push_back({"neural backend", b, k});
+  }
+  // The engine's fraction bits (docs/neural-engine.md) on the hls twin,
+  // around the FPGA build's V Q7.8 / K Q1.14 (the hls row above).
+  for (auto [v, kf] : {std::pair{4, 8}, std::pair{6, 10}, std::pair{10, 16}, std::pair{12, 19}}) {
+    Knobs k = ref;
+    k.backend = "hls";
+    k.formats = hls::Formats{.v_frac = v, .k_frac = kf};
+    s.push_back({"word widths", "hls " + hls::format_name(*k.formats), k});
   }
   // The scene's own settings (crawl-neural.json: 1 ms, 25 x 4, corotational,
   // 100 sweeps) on the fixed-point twin, then cheaper variants of it.
@@ -190,14 +204,15 @@ std::vector<double> kymograph_row(const std::vector<Eigen::Vector2d>& pts, doubl
   return row;
 }
 
-Trace run_setting(const bridge::Scene& scene, const std::string& backend_name, double duration) {
+Trace run_setting(const bridge::Scene& scene, const Knobs& knobs, double duration) {
   const physics::Model model = physics::Model::worm(scene.physics);
   physics::State state = model.initial_state(scene.pose);
   physics::Stepper stepper(model);
   // The study's scenes have no stimuli: the sensory channels feel nothing.
   const neural::Circuit circuit = bridge::scene_circuit(scene);
   const bridge::NeuralDriver& nd = scene.neural;
-  const auto backend = neural::make_backend(backend_name, circuit.network, nd.neural_dt);
+  const auto backend = knobs.formats ? neural::make_backend(knobs.backend, circuit.network, nd.neural_dt, *knobs.formats)
+                                     : neural::make_backend(knobs.backend, circuit.network, nd.neural_dt);
   neural::SensoryParams sp;
   sp.stretch_gain_mV = nd.stretch_gain_mV;
   sp.command_mV = nd.command_mV;
@@ -252,7 +267,7 @@ double pct(double value, double reference) {
 }
 
 const std::vector<std::string> kColumns = {
-    "axis",          "setting",           "backend",         "integrator",         "dt_s",
+    "axis",          "setting",           "backend",         "engine_formats",     "integrator",         "dt_s",
     "neural_dt_s",   "cg_tolerance",      "rings",           "nodes_per_ring",     "fem",
     "contact_iterations", "status",       "wall_s",          "wall_per_sim_s",     "cost_ratio",
     "cpu_cost_ratio",
@@ -273,7 +288,8 @@ void write_csv(const fs::path& file, const std::vector<SettingResult>& rows) {
   for (std::size_t i = 0; i < kColumns.size(); ++i) out << (i ? "," : "") << kColumns[i];
   out << '\n';
   for (const SettingResult& r : rows) {
-    out << csv_quote(r.axis) << ',' << csv_quote(r.name) << ',' << r.backend << ',' << r.integrator << ',' << r.dt
+    out << csv_quote(r.axis) << ',' << csv_quote(r.name) << ',' << r.backend << ',' << csv_quote(r.engine_formats) << ','
+        << r.integrator << ',' << r.dt
         << ',' << r.neural_dt << ',' << r.cg_tolerance << ',' << r.rings << ',' << r.nodes_per_ring << ',' << r.fem
         << ',' << r.contact_iterations << ',' << (r.diverged ? "diverged" : "ok") << ',' << r.wall_seconds << ','
         << r.wall_per_sim_second << ',' << r.cost_ratio << ',' << r.cpu_cost_ratio << ',';
@@ -315,7 +331,7 @@ void write_svg(const fs::path& file, const std::vector<SettingResult>& rows) {
   const std::map<std::string, std::string> colour = {
       {"physics dt", "#1f77b4"}, {"integrator", "#d62728"},         {"body resolution", "#2ca02c"},
       {"FEM", "#9467bd"},        {"contact iterations", "#8c564b"}, {"neural dt", "#e377c2"},
-      {"neural backend", "#7f7f7f"}, {"combined", "#ff7f0e"}};
+      {"neural backend", "#7f7f7f"}, {"word widths", "#17becf"}, {"combined", "#ff7f0e"}};
   std::ofstream o(file);
   if (!o) throw StudyError("--svg: cannot write " + file.string());
   o << std::setprecision(5);
@@ -449,7 +465,7 @@ const std::vector<std::string>& csv_columns() { return kColumns; }
 std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
   if (options.duration < 0.0 || !std::isfinite(options.duration))
     throw StudyError("--duration: " + std::to_string(options.duration) + " is not allowed; allowed: > 0 s");
-  const double duration = options.duration > 0.0 ? options.duration : (options.quick ? 0.5 : 4.0);
+  const double duration = options.duration > 0.0 ? options.duration : (options.quick ? 0.5 : 6.0);
   if (duration < 2 * kSamplePeriod)
     throw StudyError("--duration: " + std::to_string(duration) + " s is too short; allowed: at least " +
                      std::to_string(2 * kSamplePeriod) + " s");
@@ -482,6 +498,8 @@ std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
     r.axis = s.axis;
     r.name = s.name;
     r.backend = s.knobs.backend;
+    if (s.knobs.formats) r.engine_formats = hls::format_name(*s.knobs.formats);
+    else if (s.knobs.backend != "float") r.engine_formats = hls::format_name(hls::kDefaultFormats);
     r.integrator = physics::to_string(p.integrator);
     r.fem = physics::to_string(p.fem);
     r.dt = p.dt;
@@ -490,7 +508,7 @@ std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
     r.rings = p.body.rings;
     r.nodes_per_ring = p.body.nodes_per_ring;
     r.contact_iterations = p.contact_iterations;
-    const Trace t = run_setting(scene, s.knobs.backend, duration);
+    const Trace t = run_setting(scene, s.knobs, duration);
     r.wall_seconds = t.wall_seconds;
     r.wall_per_sim_second = t.sim_seconds > 0.0 ? t.wall_seconds / t.sim_seconds : 0.0;
     r.cpu_per_sim_second = t.sim_seconds > 0.0 ? t.cpu_seconds / t.sim_seconds : 0.0;

@@ -29,8 +29,9 @@ class StudyError : public std::runtime_error {
 struct StudyOptions {
   std::filesystem::path scene = "scenes/crawl-neural.json";
   bool quick = false;          // tiny durations, a few settings (tests)
-  // s of simulated time; 0: 4 s (0.5 s quick). The gait's frequency needs
-  // 1.5 periods of the ~0.4 Hz crawl: 3 s is too short for it.
+  // s of simulated time; 0: 6 s (0.5 s quick). The gait's frequency needs
+  // 1.5 periods of the ~0.4 Hz crawl: the 50-ring reference shows none that
+  // measure_gait accepts in 4 s, and 0.42 Hz in 6 s.
   double duration = 0.0;
   std::filesystem::path csv = "docs/tradeoffs.csv";
   std::filesystem::path svg = "docs/tradeoffs.svg";
@@ -47,6 +48,7 @@ struct SettingResult {
   std::string axis;      // "reference", "physics dt", ..., "combined"
   std::string name;      // short label
   std::string backend, integrator, fem;
+  std::string engine_formats;  // fixed-point backends: e.g. "V Q7.8 / K Q1.14"; empty for float
   double dt = 0.0, neural_dt = 0.0, cg_tolerance = 0.0;
   int rings = 0, nodes_per_ring = 0, contact_iterations = 0;
   bool diverged = false;

@@ -36,10 +36,10 @@ printf '# Hand-written title\n\nkept above\n\n<!-- tradeoffs:begin -->\nstale\n<
   --md "$work/t.md"
 check "quick study exits 0" "[ $? -eq 0 ]"
 
-header="axis,setting,backend,integrator,dt_s,neural_dt_s,cg_tolerance,rings,nodes_per_ring,fem,contact_iterations,status,wall_s,wall_per_sim_s,cost_ratio,cpu_cost_ratio,centroid_rms_um,speed_mm_s,speed_error_pct,frequency_hz,frequency_error_pct,wavelength_body_lengths,wavelength_error_pct,kymograph_rms,neuron_rms_mV"
+header="axis,setting,backend,engine_formats,integrator,dt_s,neural_dt_s,cg_tolerance,rings,nodes_per_ring,fem,contact_iterations,status,wall_s,wall_per_sim_s,cost_ratio,cpu_cost_ratio,centroid_rms_um,speed_mm_s,speed_error_pct,frequency_hz,frequency_error_pct,wavelength_body_lengths,wavelength_error_pct,kymograph_rms,neuron_rms_mV"
 check "CSV header" "[ \"\$(head -1 '$work/t.csv')\" = '$header' ]"
-check "CSV has one row per setting (5)" "[ \$(wc -l < '$work/t.csv') -eq 6 ]"
-check "every row has 25 fields" "awk -F, 'NR>1 && NF!=25 {bad=1} END {exit bad}' '$work/t.csv'"
+check "CSV has one row per setting (6)" "[ \$(wc -l < '$work/t.csv') -eq 7 ]"
+check "every row has 26 fields" "awk -F, 'NR>1 && NF!=26 {bad=1} END {exit bad}' '$work/t.csv'"
 col() { awk -F, -v want="$1" 'NR==1 {for (i=1;i<=NF;i++) if ($i==want) c=i; next} {print $c}' "$work/t.csv"; }
 row() { awk -F, -v s="$1" -v want="$2" 'NR==1 {for (i=1;i<=NF;i++) if ($i==want) c=i; next} $2==s {print $c}' "$work/t.csv"; }
 check "first row is the reference" "[ \"\$(col setting | head -1)\" = reference ]"
@@ -54,6 +54,15 @@ check "centroid error grows with dt ($a < $b um)" "awk -v a='$a' -v b='$b' 'BEGI
 a=$(row "dt 0.001" kymograph_rms)
 b=$(row "dt 0.002" kymograph_rms)
 check "kymograph error grows with dt ($a < $b)" "awk -v a='$a' -v b='$b' 'BEGIN {exit !(a > 0 && b > a)}'"
+
+narrow="hls V Q7.4 / K Q1.8"
+f=$(row "$narrow" engine_formats)
+check "the word-width row names its formats ($f)" "[ '$f' = 'V Q7.4 / K Q1.8' ]"
+f=$(row hls engine_formats)
+check "the hls row runs at the default formats ($f)" "[ '$f' = 'V Q7.8 / K Q1.14' ]"
+a=$(row hls neuron_rms_mV)
+b=$(row "$narrow" neuron_rms_mV)
+check "fewer fraction bits, larger neuron error ($a < $b mV)" "awk -v a='$a' -v b='$b' 'BEGIN {exit !(a > 0 && b > a)}'"
 
 check "markdown keeps the text above" "grep -qF 'kept above' '$work/t.md'"
 check "markdown keeps the text below" "grep -qF 'kept below' '$work/t.md'"
