@@ -12,7 +12,12 @@ module lw_ice40_top #(
   parameter int PorBits = 6,
   // The busy LED is held on 2^LedBits clocks after a step so that a single
   // step (under a millisecond) is visible.
-  parameter int LedBits = 20
+  parameter int LedBits = 20,
+  // The engine's fraction bits (rtl/lw_engine.sv). The board's build keeps
+  // the defaults; other values are for measuring what wider or narrower
+  // words cost in LUTs, DSPs and fmax (docs/tradeoffs.md).
+  parameter int VFrac = 8,
+  parameter int KFrac = 14
 ) (
   input  logic clk_i,         // 12 MHz oscillator
   input  logic btn_ni,        // user button, low = reset
@@ -94,7 +99,10 @@ module lw_ice40_top #(
     .host_rdata_i (host_rdata)
   );
 
-  lw_engine u_engine (
+  lw_engine #(
+    .VFrac(VFrac),
+    .KFrac(KFrac)
+  ) u_engine (
     .clk_i        (clk),
     .rst_ni       (rst_n),
     .host_req_i   (host_req),
