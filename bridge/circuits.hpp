@@ -73,6 +73,19 @@ enum class Sense {
 inline constexpr int kSenseCount = 8;
 const char* to_string(Sense sense);
 
+// How strongly each sense drives its neurons (the scene's driver.senses),
+// with the defaults in one place for the scene and the sensory encoder.
+struct SenseGains {
+  double touch_mV_per_uN = 20.0;        // gentle touch and tap
+  double harsh_touch_mV_per_uN = 1.0;   // harsh touch is ~100 uN (a wire pick), gentle ~1 uN (a hair)
+  double attractant_mV_per_mM = 200.0;  // on the change from the adapted level
+  double repellent_mV_per_mM = 100.0;
+  double warmth_mV_per_K = 200.0;       // on the change from the adapted temperature
+  // ASE's and AFD's adapted levels follow the concentration and the
+  // temperature with this lag, so they signal the change over about tau.
+  double adaptation_tau_s = 1.0;
+};
+
 struct SensoryNeuron {
   int neuron = 0;
   Sense sense = Sense::gentle_touch_anterior;

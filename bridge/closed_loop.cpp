@@ -49,13 +49,13 @@ void SensoryEncoder::segment_strain(const physics::State& state, std::vector<dou
 double SensoryEncoder::gain(Sense sense) const {
   switch (sense) {
     case Sense::gentle_touch_anterior:
-    case Sense::gentle_touch_posterior: return params_.touch_gain_mV_per_uN;
+    case Sense::gentle_touch_posterior: return params_.senses.touch_mV_per_uN;
     case Sense::harsh_touch_anterior:
-    case Sense::harsh_touch_posterior: return params_.harsh_touch_gain_mV_per_uN;
+    case Sense::harsh_touch_posterior: return params_.senses.harsh_touch_mV_per_uN;
     case Sense::attractant_rise:
-    case Sense::attractant_fall: return params_.attractant_gain_mV_per_mM;
-    case Sense::repellent: return params_.repellent_gain_mV_per_mM;
-    case Sense::warmth: return params_.warmth_gain_mV_per_K;
+    case Sense::attractant_fall: return params_.senses.attractant_mV_per_mM;
+    case Sense::repellent: return params_.senses.repellent_mV_per_mM;
+    case Sense::warmth: return params_.senses.warmth_mV_per_K;
   }
   return 0.0;
 }
@@ -162,7 +162,7 @@ void ClosedLoop::sample_senses() {
     level(senses_, Sense::warmth) = away * (temperature - temperature_adapted_C_);
   }
   const double dt = settings_.physics_steps_per_neural_step * model_.params().dt;
-  const double k = std::min(1.0, dt / encoder_.params().adaptation_tau_s);
+  const double k = std::min(1.0, dt / encoder_.params().senses.adaptation_tau_s);
   attractant_adapted_mM_ += k * (c - attractant_adapted_mM_);
   temperature_adapted_C_ += k * (temperature - temperature_adapted_C_);
 }

@@ -21,14 +21,7 @@ namespace lockworm::neural {
 struct SensoryParams {
   double stretch_gain_mV = 110.0;  // drive per unit of differential strain (sensed side - other side) / 2
   double command_mV = 60.0;        // drive of the command interneurons (AVB forward, AVA backward)
-  double touch_gain_mV_per_uN = 20.0;       // gentle touch and tap
-  double harsh_touch_gain_mV_per_uN = 1.0;  // harsh touch is ~100 uN (a wire pick), gentle ~1 uN (a hair)
-  double attractant_gain_mV_per_mM = 200.0;  // on the change from the adapted level
-  double repellent_gain_mV_per_mM = 100.0;
-  double warmth_gain_mV_per_K = 200.0;  // on the change from the adapted temperature
-  // ASE's and AFD's adapted levels follow the concentration and the
-  // temperature with this lag, so they signal the change over about tau.
-  double adaptation_tau_s = 1.0;
+  SenseGains senses;
   int command = 1;                 // +1 forward (AVB), -1 backward (AVA), 0 none
 };
 

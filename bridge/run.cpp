@@ -107,12 +107,7 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
   sp.stretch_gain_mV = nd.stretch_gain_mV;
   sp.command_mV = nd.command_mV;
   sp.command = nd.command;
-  sp.touch_gain_mV_per_uN = nd.touch_gain_mV_per_uN;
-  sp.harsh_touch_gain_mV_per_uN = nd.harsh_touch_gain_mV_per_uN;
-  sp.attractant_gain_mV_per_mM = nd.attractant_gain_mV_per_mM;
-  sp.repellent_gain_mV_per_mM = nd.repellent_gain_mV_per_mM;
-  sp.warmth_gain_mV_per_K = nd.warmth_gain_mV_per_K;
-  sp.adaptation_tau_s = nd.adaptation_tau_s;
+  sp.senses = nd.senses;
   rig->encoder = std::make_unique<neural::SensoryEncoder>(model, rig->circuit, sp);
   neural::LoopSettings ls;
   ls.physics_steps_per_neural_step = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));

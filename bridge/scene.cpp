@@ -297,15 +297,15 @@ Scene parse_scene(const json& document, const std::string& name) {
       nd.command_mV = d.number("command_mV", nd.command_mV, -500.0, 500.0, "-500..500 mV");
       {
         Reader g = d.child("senses");
-        nd.touch_gain_mV_per_uN = g.number("touch_mV_per_uN", nd.touch_gain_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
-        nd.harsh_touch_gain_mV_per_uN =
-            g.number("harsh_touch_mV_per_uN", nd.harsh_touch_gain_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
-        nd.attractant_gain_mV_per_mM =
-            g.number("attractant_mV_per_mM", nd.attractant_gain_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
-        nd.repellent_gain_mV_per_mM =
-            g.number("repellent_mV_per_mM", nd.repellent_gain_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
-        nd.warmth_gain_mV_per_K = g.number("warmth_mV_per_K", nd.warmth_gain_mV_per_K, 0.0, 1e4, "0..1e4 mV/K");
-        nd.adaptation_tau_s = g.number("adaptation_tau_s", nd.adaptation_tau_s, 1e-3, 1e3, "1e-3..1e3 s");
+        nd.senses.touch_mV_per_uN = g.number("touch_mV_per_uN", nd.senses.touch_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
+        nd.senses.harsh_touch_mV_per_uN =
+            g.number("harsh_touch_mV_per_uN", nd.senses.harsh_touch_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
+        nd.senses.attractant_mV_per_mM =
+            g.number("attractant_mV_per_mM", nd.senses.attractant_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
+        nd.senses.repellent_mV_per_mM =
+            g.number("repellent_mV_per_mM", nd.senses.repellent_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
+        nd.senses.warmth_mV_per_K = g.number("warmth_mV_per_K", nd.senses.warmth_mV_per_K, 0.0, 1e4, "0..1e4 mV/K");
+        nd.senses.adaptation_tau_s = g.number("adaptation_tau_s", nd.senses.adaptation_tau_s, 1e-3, 1e3, "1e-3..1e3 s");
         g.finish();
       }
       nd.fpga_clock_hz = 1e6 * d.number("fpga_clock_mhz", 1e-6 * nd.fpga_clock_hz, 0.1, 1000.0, "0.1..1000 MHz");

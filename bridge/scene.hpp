@@ -47,13 +47,7 @@ struct NeuralDriver {
   double muscle_gain = 2000.0;            // physics theta per unit engine theta
   double stretch_gain_mV = 110.0;
   double command_mV = 60.0;
-  // The senses' gains (driver.senses; neural::SensoryParams has the defaults).
-  double touch_gain_mV_per_uN = 20.0;
-  double harsh_touch_gain_mV_per_uN = 1.0;
-  double attractant_gain_mV_per_mM = 200.0;
-  double repellent_gain_mV_per_mM = 100.0;
-  double warmth_gain_mV_per_K = 200.0;
-  double adaptation_tau_s = 1.0;
+  neural::SenseGains senses;             // driver.senses
   double fpga_clock_hz = 24e6;            // the iCE40 target's clock
   bool require_realtime_hardware = false; // a missed deadline is an error, not a warning
   std::int64_t fault_hang_at_step = 0;    // fault injection (tests): the engine hangs at this step; 0 = never

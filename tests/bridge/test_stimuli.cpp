@@ -200,7 +200,7 @@ TEST(Senses, LevelsFollowTheirDefinitionsAtTheNose) {
   const Circuit circuit = neural::motor_circuit();
   auto backend = neural::make_float_backend(circuit.network, params.dt);
   neural::SensoryParams sp;
-  sp.adaptation_tau_s = 0.01;  // ten steps
+  sp.senses.adaptation_tau_s = 0.01;  // ten steps
   const neural::SensoryEncoder encoder(model, circuit, sp);
   neural::Environment env;
   neural::ChemicalSource food;
@@ -230,8 +230,8 @@ TEST(Senses, LevelsFollowTheirDefinitionsAtTheNose) {
     EXPECT_NEAR(neural::level(loop.senses(), Sense::repellent), copper.concentration_mM(at), 1e-12) << step;
     EXPECT_NEAR(neural::level(loop.senses(), Sense::warmth), t - t_lag, 1e-9) << step;
     // The encoder's drive is the gain times the level (nothing else reaches them).
-    EXPECT_NEAR(loop.drive()[static_cast<std::size_t>(asel)], sp.attractant_gain_mV_per_mM * (c - c_lag), 1e-9);
-    EXPECT_NEAR(loop.drive()[static_cast<std::size_t>(aser)], sp.attractant_gain_mV_per_mM * (c_lag - c), 1e-9);
+    EXPECT_NEAR(loop.drive()[static_cast<std::size_t>(asel)], sp.senses.attractant_mV_per_mM * (c - c_lag), 1e-9);
+    EXPECT_NEAR(loop.drive()[static_cast<std::size_t>(aser)], sp.senses.attractant_mV_per_mM * (c_lag - c), 1e-9);
     c_lag += 0.1 * (c - c_lag);
     t_lag += 0.1 * (t - t_lag);
   }
@@ -267,7 +267,7 @@ TEST(Scene, ChemicalAndTemperatureStimuliParse) {
   EXPECT_EQ(s.environment.sources[1].profile, neural::ChemicalSource::Profile::diffusion);
   ASSERT_TRUE(s.environment.thermal.has_value());
   EXPECT_DOUBLE_EQ(s.environment.thermal->gradient_C_per_m.y(), 500.0);
-  EXPECT_EQ(s.neural.attractant_gain_mV_per_mM, 50.0);
+  EXPECT_EQ(s.neural.senses.attractant_mV_per_mM, 50.0);
   ASSERT_EQ(s.touches.size(), 2u);
   EXPECT_EQ(s.touches[0].kind, bridge::TouchStimulus::Kind::harsh);
   EXPECT_EQ(s.touches[0].force_uN, 100.0) << "harsh touch defaults to a wire pick's force";
