@@ -123,6 +123,13 @@ TEST(EngineEquivalenceNarrow, ManySeeds) { many_seeds(kNarrow, 200, 230); }
 
 TEST(EngineEquivalenceNarrow, XRobustUnderAllResetPolicies) { x_robust(kNarrow); }
 
+// A field keeps only the bits its format holds: all ones written, the
+// field's own mask read back.
+void expect_field_width(hls::HostPort& port, uint32_t addr, uint32_t stored) {
+  port.write(addr, 0xFFFFFFFFu);
+  EXPECT_EQ(port.read(addr), stored) << "address 0x" << std::hex << addr;
+}
+
 // The stored widths at V Q7.6 (14 bits) and K Q1.10 (12 bits), in both twins:
 // each region keeps exactly its format's bits, the latch sits at bit 14, and
 // an entry's index field starts at bit 12.
@@ -130,20 +137,13 @@ TEST(EngineHostPortNarrow, FieldWidthsFollowTheFormats) {
   neural::RtlHostPort rtl({}, kNarrow);
   hls::HlsHostPort golden(kNarrow);
   for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
-    port->write(address(hls::kRegionV, 3), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionV, 3)), 0x7FFFu);  // V[13:0] and the latch at bit 14
-    port->write(address(hls::kRegionIExt, 3), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionIExt, 3)), 0x3FFFu);
-    port->write(address(hls::kRegionKLeak, 3), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionKLeak, 3)), 0xFFFu);
-    port->write(address(hls::kRegionSigmoid, 3), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionSigmoid, 3)), 0xFFFu);
-    port->write(address(hls::kRegionTheta, 3), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionTheta, 3)), 0xFFFu);
-    port->write(address(hls::kRegionReg, hls::kRegEExc), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegEExc)), 0x3FFFu);
-    port->write(address(hls::kRegionReg, hls::kRegThetaMax), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegThetaMax)), 0xFFFu);
+    expect_field_width(*port, address(hls::kRegionV, 3), 0x7FFFu);  // V[13:0] and the latch at bit 14
+    expect_field_width(*port, address(hls::kRegionIExt, 3), 0x3FFFu);
+    expect_field_width(*port, address(hls::kRegionKLeak, 3), 0xFFFu);
+    expect_field_width(*port, address(hls::kRegionSigmoid, 3), 0xFFFu);
+    expect_field_width(*port, address(hls::kRegionTheta, 3), 0xFFFu);
+    expect_field_width(*port, address(hls::kRegionReg, hls::kRegEExc), 0x3FFFu);
+    expect_field_width(*port, address(hls::kRegionReg, hls::kRegThetaMax), 0xFFFu);
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
   }
   // One neuron with a single excitatory self-entry of weight 1.0 (1024) on a
@@ -195,10 +195,8 @@ TEST(EngineHostPort, IdentityCapacitiesAndAccessErrors) {
     port->write(address(hls::kRegionReg, hls::kRegStatus), hls::kStatusAccessError);
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
     // Field widths: what is stored is what the formats hold.
-    port->write(address(hls::kRegionRowEnd, 3), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionRowEnd, 3)), 0x7FFFu);
-    port->write(address(hls::kRegionV, 3), 0xFFFFFFFFu);
-    EXPECT_EQ(port->read(address(hls::kRegionV, 3)), 0x1FFFFu);
+    expect_field_width(*port, address(hls::kRegionRowEnd, 3), 0x7FFFu);
+    expect_field_width(*port, address(hls::kRegionV, 3), 0x1FFFFu);
     port->write(address(hls::kRegionReg, hls::kRegNNeurons), 0xFFFFu);
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegNNeurons)), 0x3FFu);
     port->write(address(hls::kRegionReg, hls::kRegNNeurons), 0);
