@@ -339,22 +339,23 @@ void Stepper::step(State& s) {
     s.contact_sweeps = 0;
     s.contact_converged = true;
   }
-  // The energy guard. Over the step theta is fixed, springs, FEM and gravity
-  // conserve, dashpots and drag dissipate and the contact impulses cannot
-  // do positive work, so an exact backward-Euler step does not gain energy.
-  // The linearised one can: a spring that turns or enters its stiff branch
-  // within the step (measured: at a stiffness ratio of 1e4 the first step
-  // gains 3x the body's energy; everywhere else in tests/stability at most
-  // 5e-4 of it). The scale is at least the muscles' energy at full
-  // activation: a run starts from a relaxed body whose energy is all but
-  // zero, and the first contacts of a body settling on the floor then move
-  // a few 1e-14 J (measured with FEM off, against 1e-10 J once it crawls).
-  // The allowance adds the round-off of the energies
-  // themselves, and the body's weight times kEnergyGuardFloor: the contact
-  // stage's impulses satisfy their conditions only to its tolerance, and on
-  // a body with no elastic energy yet (a lone particle against a pillar:
-  // 1.7e-26 J) that residue is all there is. Positions, velocities and
-  // contacts stay as before the step.
+  // The energy guard. Over the step theta is fixed; springs, FEM and gravity
+  // conserve energy, dashpots and drag dissipate it, and the contact
+  // impulses cannot do positive work, so an exact backward-Euler step does
+  // not gain energy. The linearised one can, when a force changes sharply
+  // within the step: a stiff spring turning or entering its stiff branch
+  // (at a stiffness ratio of 1e4 the first step gains 3x the body's energy;
+  // everywhere else in tests/stability at most 5e-4 of it).
+  // - The scale is at least the muscles' energy at full activation: a run
+  //   starts from a relaxed body whose energy is all but zero, and a body
+  //   settling onto the floor then moves a few 1e-14 J (measured with FEM
+  //   off, against 1e-10 J once it crawls).
+  // - The allowance adds the round-off of the energies and the body's
+  //   weight times kEnergyGuardFloor: the contact impulses meet their
+  //   conditions only to the solver's tolerance, and on a body with no
+  //   elastic energy (a lone particle against a pillar: 1.7e-26 J) that
+  //   residue is all there is.
+  // A step that fails leaves positions, velocities and contacts unchanged.
   if (implicit) {
     w.v_end = s.v + dv;
     w.x_end = s.x + dt * w.v_end;
@@ -366,10 +367,13 @@ void Stepper::step(State& s) {
     if (!(gain <= p.energy_tolerance * scale + round_off))
       throw DivergenceError(s.step, s.time, -1,
                             "the implicit step gained " + scientific(gain) + " J of energy, " +
-                                scientific(gain / scale) + " of the run's largest energy (energy_tolerance " +
+                                scientific(gain / scale) +
+                                " times its scale (the run's largest elastic and kinetic energy, at least the "
+                                "muscles' at full activation; solver.energy_tolerance " +
                                 scientific(p.energy_tolerance) +
-                                "); its one linearisation missed a spring that turned or stiffened sharply "
-                                "within the step: try a smaller dt or softer springs");
+                                "): the step is linearised once and missed forces that changed sharply within it, "
+                                "such as a stiff spring turning or entering its stiff branch; try a smaller dt or "
+                                "softer springs");
   }
 
   s.contact_nodes = std::move(nodes);

@@ -12,6 +12,7 @@
 #include "physics/forces.hpp"
 #include "physics/integrator.hpp"
 #include "physics/sine_driver.hpp"
+#include "tests/physics/system_matrix.hpp"
 
 namespace lp = lockworm::physics;
 
@@ -216,12 +217,7 @@ TEST(ContactStep, VelocityChangeSolvesTheImplicitSystemWithTheContactImpulses) {
     lp::ForceAssembly f;
     lp::assemble_forces(m, before.x, before.v, before.theta, true, f);
     const int dofs = 3 * m.node_count();
-    lp::Triplets t;
-    for (int i = 0; i < dofs; ++i) t.emplace_back(i, i, m.mass()[i]);
-    for (const lp::Triplet& d : f.damping) t.emplace_back(d.row(), d.col(), p.dt * d.value());
-    for (const lp::Triplet& k : f.stiffness) t.emplace_back(k.row(), k.col(), p.dt * p.dt * k.value());
-    lp::SparseMatrix a(dofs, dofs);
-    a.setFromTriplets(t.begin(), t.end());
+    const lp::SparseMatrix a = lp::reference::system_matrix(m, f, p.dt);
     lp::SparseMatrix k(dofs, dofs);
     k.setFromTriplets(f.stiffness.begin(), f.stiffness.end());
     const lp::VecX rhs = p.dt * (f.force - p.dt * (k * before.v));

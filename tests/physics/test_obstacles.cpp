@@ -22,6 +22,7 @@
 #include "physics/integrator.hpp"
 #include "physics/obstacles.hpp"
 #include "physics/sine_driver.hpp"
+#include "tests/physics/system_matrix.hpp"
 
 namespace lp = lockworm::physics;
 
@@ -272,12 +273,7 @@ TEST(ObstacleContact, DelassusOfNodesOnTwoSurfacesMatchesDenseReference) {
   lp::ForceAssembly f;
   lp::assemble_forces(m, s.x, s.v, s.theta, true, f);
   const int dofs = 3 * m.node_count();
-  lp::Triplets t;
-  for (int i = 0; i < dofs; ++i) t.emplace_back(i, i, m.mass()[i]);
-  for (const lp::Triplet& d : f.damping) t.emplace_back(d.row(), d.col(), p.dt * d.value());
-  for (const lp::Triplet& k : f.stiffness) t.emplace_back(k.row(), k.col(), p.dt * p.dt * k.value());
-  lp::SparseMatrix a(dofs, dofs);
-  a.setFromTriplets(t.begin(), t.end());
+  const lp::SparseMatrix a = lp::reference::system_matrix(m, f, p.dt);
 
   // Every other floor contact node also touches a pillar, its point right
   // after the floor's as the stepper orders them.
