@@ -3,5 +3,5 @@
 find_package(benchmark REQUIRED)
 
 add_executable(lockworm-bench physics_bench.cpp neural_bench.cpp growth_bench.cpp scene_bench.cpp)
-target_link_libraries(lockworm-bench PRIVATE lockworm_bridge lockworm_physics lockworm_rtl lockworm_neural lockworm_test_support
+target_link_libraries(lockworm-bench PRIVATE lockworm_run lockworm_engine lockworm_physics lockworm_neural
                       benchmark::benchmark lockworm_warnings)

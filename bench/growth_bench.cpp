@@ -19,8 +19,8 @@
 #include <filesystem>
 #include <string>
 
-#include "bridge/backends.hpp"
-#include "bridge/circuits.hpp"
+#include "engine/factory.hpp"
+#include "neural/circuits.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
 #include "physics/sine_driver.hpp"
@@ -90,7 +90,7 @@ void BM_NetworkGrowth(benchmark::State& st) {
     st.SkipWithError("beyond the engine's capacity (512 neurons): float only");
     return;
   }
-  const auto backend = neural::make_backend(hls ? "hls" : "float", *net, 1e-3);
+  const auto backend = engine::make_backend(hls ? "hls" : "float", *net, 1e-3);
   // A steady drive on every neuron, so the step does the same work each time.
   for (int i = 0; i < backend->neuron_count(); ++i) backend->set_drive(i, 10.0);
   const auto start = std::chrono::steady_clock::now();

@@ -12,12 +12,12 @@
 #include <memory>
 #include <random>
 
-#include "bridge/rtl_host_port.hpp"
-#include "tests/neural/random_engine.hpp"
+#include "engine/rtl_host_port.hpp"
+#include "hls/random_image.hpp"
 
 namespace {
 
-using lockworm::test::RandomSpec;
+using lockworm::hls::RandomSpec;
 
 const RandomSpec kNetworks[] = {
     {80, 600, 95, 200, 0.0},       // motor-circuit sized
@@ -32,10 +32,10 @@ void BM_NeuralStep(benchmark::State& st) {
   std::mt19937_64 rng(42);
   auto config = std::make_unique<lockworm::hls::EngineConfig>();
   auto state = std::make_unique<lockworm::hls::EngineState>();
-  lockworm::test::random_engine(rng, spec, *config, *state);
+  lockworm::hls::random_engine(rng, spec, *config, *state);
   std::unique_ptr<lockworm::hls::HostPort> port;
   if (rtl)
-    port = std::make_unique<lockworm::neural::RtlHostPort>();
+    port = std::make_unique<lockworm::engine::RtlHostPort>();
   else
     port = std::make_unique<lockworm::hls::HlsHostPort>();
   lockworm::hls::load(*port, *config, *state);
@@ -57,7 +57,7 @@ BENCHMARK(BM_NeuralStep)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMic
 // Counter rtf: simulated seconds per wall-clock second.
 #include <filesystem>
 
-#include "bridge/backends.hpp"
+#include "engine/factory.hpp"
 #include "bridge/closed_loop.hpp"
 
 namespace {
@@ -79,12 +79,12 @@ void BM_ClosedLoop(benchmark::State& st) {
   physics::Stepper stepper(model);
   const neural::Circuit circuit = connectome ? neural::connectome_circuit(dir) : neural::motor_circuit();
   const char* const names[] = {"float", "hls", "rtl"};
-  const auto backend = neural::make_backend(names[kind], circuit.network, params.dt);
-  neural::SensoryParams sp;
+  const auto backend = engine::make_backend(names[kind], circuit.network, params.dt);
+  bridge::SensoryParams sp;
   sp.stretch_gain_mV = 110.0;
   sp.command_mV = 60.0;
-  const neural::SensoryEncoder encoder(model, circuit, sp);
-  neural::ClosedLoop loop(model, state, stepper, *backend, encoder, neural::LoopSettings{1, 2000.0});
+  const bridge::SensoryEncoder encoder(model, circuit, sp);
+  bridge::ClosedLoop loop(model, state, stepper, *backend, encoder, bridge::LoopSettings{1, 2000.0});
   for (int k = 0; k < 200; ++k) loop.advance();  // contacts established, circuit running
   for (auto _ : st) loop.advance();
   st.SetLabel(std::string(names[kind]) + "/" + circuit.name);

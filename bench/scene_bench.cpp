@@ -1,6 +1,6 @@
 // What a scene's components cost, and that an absent or idle one costs
 // nothing: the same forward-crawling motor-circuit scene (hls backend,
-// 25 x 4 body, 1 s) run whole through bridge::run_scene with one component
+// 25 x 4 body, 1 s) run whole through run::run_scene with one component
 // changed at a time.
 //  - base:        agar plate, no stimuli (no sensory channel)
 //  - touch_later: a touch scheduled after the run ends (the channel exists,
@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bridge/run.hpp"
-#include "bridge/scene.hpp"
+#include "run/run.hpp"
+#include "scene/scene.hpp"
 
 namespace {
 
@@ -49,9 +49,9 @@ nlohmann::json variant(int k) {
 void BM_SceneComponents(benchmark::State& st) {
   const int k = static_cast<int>(st.range(0));
   st.SetLabel(kVariants[k]);
-  const lockworm::bridge::Scene scene = lockworm::bridge::parse_scene(variant(k), kVariants[k]);
+  const lockworm::scene::Scene scene = lockworm::scene::parse_scene(variant(k), kVariants[k]);
   const fs::path out = fs::temp_directory_path() / ("lockworm-bench-scene-" + std::string(kVariants[k]));
-  for (auto _ : st) lockworm::bridge::run_scene(scene, out);
+  for (auto _ : st) lockworm::run::run_scene(scene, out);
   fs::remove_all(out);
 }
 BENCHMARK(BM_SceneComponents)->DenseRange(0, 4)->Iterations(3)->Unit(benchmark::kMillisecond);

@@ -5,11 +5,11 @@
 #include <stdexcept>
 #include <string>
 
-namespace lockworm::neural {
+namespace lockworm::bridge {
 
-SensoryEncoder::SensoryEncoder(const physics::Model& model, const Circuit& circuit, const SensoryParams& params)
+SensoryEncoder::SensoryEncoder(const physics::Model& model, const neural::Circuit& circuit, const SensoryParams& params)
     : model_(model), circuit_(circuit), params_(params), segments_(model.muscles().segments) {
-  for (const Proprioceptor& p : circuit.proprioceptors) {
+  for (const neural::Proprioceptor& p : circuit.proprioceptors) {
     std::vector<int> field;
     for (int s = 0; s < segments_; ++s) {
       const double centre = (s + 0.5) / segments_;
@@ -46,16 +46,16 @@ void SensoryEncoder::segment_strain(const physics::State& state, std::vector<dou
   }
 }
 
-double SensoryEncoder::gain(Sense sense) const {
+double SensoryEncoder::gain(neural::Sense sense) const {
   switch (sense) {
-    case Sense::gentle_touch_anterior:
-    case Sense::gentle_touch_posterior: return params_.senses.touch_mV_per_uN;
-    case Sense::harsh_touch_anterior:
-    case Sense::harsh_touch_posterior: return params_.senses.harsh_touch_mV_per_uN;
-    case Sense::attractant_rise:
-    case Sense::attractant_fall: return params_.senses.attractant_mV_per_mM;
-    case Sense::repellent: return params_.senses.repellent_mV_per_mM;
-    case Sense::warmth: return params_.senses.warmth_mV_per_K;
+    case neural::Sense::gentle_touch_anterior:
+    case neural::Sense::gentle_touch_posterior: return params_.senses.touch_mV_per_uN;
+    case neural::Sense::harsh_touch_anterior:
+    case neural::Sense::harsh_touch_posterior: return params_.senses.harsh_touch_mV_per_uN;
+    case neural::Sense::attractant_rise:
+    case neural::Sense::attractant_fall: return params_.senses.attractant_mV_per_mM;
+    case neural::Sense::repellent: return params_.senses.repellent_mV_per_mM;
+    case neural::Sense::warmth: return params_.senses.warmth_mV_per_K;
   }
   return 0.0;
 }
@@ -65,7 +65,7 @@ void SensoryEncoder::encode(const physics::State& state, const SenseLevels& sens
   std::vector<double> dorsal, ventral;
   segment_strain(state, dorsal, ventral);
   for (std::size_t i = 0; i < circuit_.proprioceptors.size(); ++i) {
-    const Proprioceptor& p = circuit_.proprioceptors[i];
+    const neural::Proprioceptor& p = circuit_.proprioceptors[i];
     // Stretch of the sensed side relative to the opposite side: the bending
     // signal, without the common-mode shortening of the whole body.
     const std::vector<double>& own = p.ventral ? ventral : dorsal;
@@ -74,7 +74,7 @@ void SensoryEncoder::encode(const physics::State& state, const SenseLevels& sens
     for (int s : fields_[i]) sum += 0.5 * (own[static_cast<std::size_t>(s)] - other[static_cast<std::size_t>(s)]);
     drive[static_cast<std::size_t>(p.neuron)] += params_.stretch_gain_mV * sum / static_cast<double>(fields_[i].size());
   }
-  for (const SensoryNeuron& t : circuit_.sensors)
+  for (const neural::SensoryNeuron& t : circuit_.sensors)
     drive[static_cast<std::size_t>(t.neuron)] += gain(t.sense) * level(senses, t.sense);
   const std::vector<int>& command = params_.command > 0   ? circuit_.forward_command
                                     : params_.command < 0 ? circuit_.backward_command
@@ -83,8 +83,8 @@ void SensoryEncoder::encode(const physics::State& state, const SenseLevels& sens
 }
 
 ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physics::Stepper& stepper,
-                       NeuralBackend& backend, const SensoryEncoder& encoder, const LoopSettings& settings,
-                       const Environment* environment)
+                       engine::NeuralBackend& backend, const SensoryEncoder& encoder, const LoopSettings& settings,
+                       const stimuli::Environment* environment)
     : model_(model),
       state_(state),
       stepper_(stepper),
@@ -92,8 +92,8 @@ ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physi
       encoder_(encoder),
       settings_(settings),
       environment_(environment) {
-  applied_ = physics::VecX::Zero(physics::kMuscleCount);
-  next_ = physics::VecX::Zero(physics::kMuscleCount);
+  applied_ = physics::VecX::Zero(anatomy::kMuscleCount);
+  next_ = physics::VecX::Zero(anatomy::kMuscleCount);
 }
 
 void ClosedLoop::restore(const LoopSnapshot& s) {
@@ -135,10 +135,10 @@ double noise_sample(std::uint64_t seed, std::uint64_t step, std::uint64_t neuron
 
 void ClosedLoop::sample_senses() {
   senses_.fill(0.0);
-  level(senses_, Sense::gentle_touch_anterior) = mechanical_.gentle_anterior_uN;
-  level(senses_, Sense::gentle_touch_posterior) = mechanical_.gentle_posterior_uN;
-  level(senses_, Sense::harsh_touch_anterior) = mechanical_.harsh_anterior_uN;
-  level(senses_, Sense::harsh_touch_posterior) = mechanical_.harsh_posterior_uN;
+  level(senses_, neural::Sense::gentle_touch_anterior) = mechanical_.gentle_anterior_uN;
+  level(senses_, neural::Sense::gentle_touch_posterior) = mechanical_.gentle_posterior_uN;
+  level(senses_, neural::Sense::harsh_touch_anterior) = mechanical_.harsh_anterior_uN;
+  level(senses_, neural::Sense::harsh_touch_posterior) = mechanical_.harsh_posterior_uN;
   if (!environment_) return;
   const physics::Vec3 nose = physics::ring_centres(model_, state_.x).front();
   const Eigen::Vector2d at(nose.x(), nose.y());
@@ -152,14 +152,14 @@ void ClosedLoop::sample_senses() {
   // ASE and AFD adapt: each reports the change from a level that follows
   // the stimulus with a lag, i.e. its rate of change over about tau, the
   // temporal comparison behind the pirouette strategy and thermotaxis.
-  level(senses_, Sense::attractant_rise) = c - attractant_adapted_mM_;
-  level(senses_, Sense::attractant_fall) = attractant_adapted_mM_ - c;
-  if (environment_->has_repellent()) level(senses_, Sense::repellent) = environment_->repellent_mM(at);
+  level(senses_, neural::Sense::attractant_rise) = c - attractant_adapted_mM_;
+  level(senses_, neural::Sense::attractant_fall) = attractant_adapted_mM_ - c;
+  if (environment_->has_repellent()) level(senses_, neural::Sense::repellent) = environment_->repellent_mM(at);
   if (environment_->thermal) {
     // Away from the preferred temperature is positive: warming above it,
     // cooling below it.
     const double away = temperature >= environment_->thermal->preferred_C ? 1.0 : -1.0;
-    level(senses_, Sense::warmth) = away * (temperature - temperature_adapted_C_);
+    level(senses_, neural::Sense::warmth) = away * (temperature - temperature_adapted_C_);
   }
   const double dt = settings_.physics_steps_per_neural_step * model_.params().dt;
   const double k = std::min(1.0, dt / encoder_.params().senses.adaptation_tau_s);
@@ -179,7 +179,7 @@ void ClosedLoop::advance() {
   backend_.step();
   // This interval runs on the previous step's theta; this step's applies next.
   applied_ = next_;
-  for (int m = 0; m < physics::kMuscleCount && m < backend_.muscle_count(); ++m)
+  for (int m = 0; m < anatomy::kMuscleCount && m < backend_.muscle_count(); ++m)
     next_[m] = settings_.muscle_gain * backend_.theta(m);
   for (int k = 0; k < settings_.physics_steps_per_neural_step; ++k) {
     state_.theta = applied_;
@@ -188,4 +188,4 @@ void ClosedLoop::advance() {
   ++steps_;
 }
 
-}  // namespace lockworm::neural
+}  // namespace lockworm::bridge

@@ -10,42 +10,42 @@
 
 #include <array>
 
-#include "bridge/circuits.hpp"
-#include "bridge/environment.hpp"
-#include "bridge/neural_backend.hpp"
+#include "neural/circuits.hpp"
+#include "stimuli/environment.hpp"
+#include "engine/backend.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
 
-namespace lockworm::neural {
+namespace lockworm::bridge {
 
 struct SensoryParams {
   double stretch_gain_mV = 110.0;  // drive per unit of differential strain (sensed side - other side) / 2
   double command_mV = 60.0;        // drive of the command interneurons (AVB forward, AVA backward)
-  SenseGains senses;
+  neural::SenseGains senses;
   int command = 1;                 // +1 forward (AVB), -1 backward (AVA), 0 none
 };
 
 // The magnitude each sense receives at one neural step, in its own unit
-// (uN for touch, mM for chemicals, K for warmth), indexed by Sense.
-using SenseLevels = std::array<double, kSenseCount>;
-inline double& level(SenseLevels& l, Sense s) { return l[static_cast<std::size_t>(s)]; }
-inline double level(const SenseLevels& l, Sense s) { return l[static_cast<std::size_t>(s)]; }
+// (uN for touch, mM for chemicals, K for warmth), indexed by neural::Sense.
+using SenseLevels = std::array<double, neural::kSenseCount>;
+inline double& level(SenseLevels& l, neural::Sense s) { return l[static_cast<std::size_t>(s)]; }
+inline double level(const SenseLevels& l, neural::Sense s) { return l[static_cast<std::size_t>(s)]; }
 
 // Body state and sense levels -> drive per neuron (mV, as I/gL).
 class SensoryEncoder {
  public:
-  SensoryEncoder(const physics::Model& model, const Circuit& circuit, const SensoryParams& params);
+  SensoryEncoder(const physics::Model& model, const neural::Circuit& circuit, const SensoryParams& params);
   // Mean strain (l / l0 - 1) of the dorsal and ventral muscle springs of
   // each segment, head first.
   void segment_strain(const physics::State& state, std::vector<double>& dorsal, std::vector<double>& ventral) const;
   void encode(const physics::State& state, const SenseLevels& senses, std::vector<double>& drive) const;
   // mV per unit of each sense's level.
-  double gain(Sense sense) const;
+  double gain(neural::Sense sense) const;
   const SensoryParams& params() const { return params_; }
 
  private:
   const physics::Model& model_;
-  const Circuit& circuit_;
+  const neural::Circuit& circuit_;
   SensoryParams params_;
   int segments_ = 0;
   std::vector<std::vector<int>> fields_;  // segments of each proprioceptor's field
@@ -71,7 +71,7 @@ struct LoopSnapshot {
   physics::VecX applied;  // theta of the interval just run
   physics::VecX next;     // theta of the coming interval (the one-step delay)
   int64_t steps = 0;
-  Mechanical mechanical;
+  stimuli::Mechanical mechanical;
   double attractant_adapted_mM = 0.0;  // ASE's adapted level
   double temperature_adapted_C = 0.0;  // AFD's
   bool adapted = false;                // set at the first sample
@@ -81,15 +81,15 @@ struct LoopSnapshot {
 class ClosedLoop {
  public:
   // environment: what the nose samples (nullptr: nothing).
-  ClosedLoop(const physics::Model& model, physics::State& state, physics::Stepper& stepper, NeuralBackend& backend,
-             const SensoryEncoder& encoder, const LoopSettings& settings, const Environment* environment = nullptr);
+  ClosedLoop(const physics::Model& model, physics::State& state, physics::Stepper& stepper, engine::NeuralBackend& backend,
+             const SensoryEncoder& encoder, const LoopSettings& settings, const stimuli::Environment* environment = nullptr);
 
   // Extra drive added to one neuron's encoded input at the next neural step
   // only (stimuli, and the latency tests).
   void add_impulse(int neuron, double mV);
   // External mechanical stimuli, sensed from the next neural step on until
   // changed.
-  void set_mechanical(const Mechanical& m) { mechanical_ = m; }
+  void set_mechanical(const stimuli::Mechanical& m) { mechanical_ = m; }
   // The levels of the last neural step (what each sense received).
   const SenseLevels& senses() const { return senses_; }
   // One neural step and the physics steps of its interval.
@@ -110,7 +110,7 @@ class ClosedLoop {
   const physics::Model& model_;
   physics::State& state_;
   physics::Stepper& stepper_;
-  NeuralBackend& backend_;
+  engine::NeuralBackend& backend_;
   const SensoryEncoder& encoder_;
   LoopSettings settings_;
   std::vector<double> drive_;
@@ -118,12 +118,12 @@ class ClosedLoop {
   physics::VecX applied_;
   physics::VecX next_;
   int64_t steps_ = 0;
-  const Environment* environment_ = nullptr;
-  Mechanical mechanical_;
+  const stimuli::Environment* environment_ = nullptr;
+  stimuli::Mechanical mechanical_;
   double attractant_adapted_mM_ = 0.0;
   double temperature_adapted_C_ = 0.0;
   bool adapted_ = false;
   SenseLevels senses_{};
 };
 
-}  // namespace lockworm::neural
+}  // namespace lockworm::bridge

@@ -1,3 +1,3 @@
 # The lockworm command-line program (build/bin/lockworm).
 add_executable(lockworm main.cpp)
-target_link_libraries(lockworm PRIVATE lockworm_bridge lockworm_report lockworm_study CLI11::CLI11 lockworm_warnings)
+target_link_libraries(lockworm PRIVATE lockworm_run lockworm_report lockworm_study CLI11::CLI11 lockworm_warnings)

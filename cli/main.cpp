@@ -13,8 +13,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include "bridge/run.hpp"
-#include "bridge/scene_model.hpp"
+#include "run/run.hpp"
+#include "scene/scene_model.hpp"
 #include "physics/model.hpp"
 #include "report/report.hpp"
 #include "study/bench_command.hpp"
@@ -50,7 +50,7 @@ class Progress {
   int last_ = -1;
 };
 
-void print_result(const lockworm::bridge::RunSummary& s, const std::string& out_dir) {
+void print_result(const lockworm::run::RunSummary& s, const std::string& out_dir) {
   std::cout << "simulated " << s.sim_seconds << " s in " << s.wall_seconds << " s (real-time factor "
             << s.realtime_factor << "): distance " << 1e3 * s.gait.distance_m << " mm, speed "
             << 1e3 * s.gait.speed_m_per_s << " mm/s, frequency " << s.gait.frequency_hz << " Hz, wavelength "
@@ -121,12 +121,12 @@ int main(int argc, char** argv) {
   try {
     if (*bench->bench) return lockworm::study::run_bench_command(*bench);
     if (*check) {
-      const auto scene = lockworm::bridge::load_scene(check_file);
+      const auto scene = lockworm::scene::load_scene(check_file);
       const auto model = lockworm::physics::Model::worm(scene.physics);
       std::cout << check_file << ": ok (" << model.node_count() << " nodes, " << model.geometry().springs.size()
                 << " springs, " << model.hexes().size() << " hexahedra, preset " << scene.physics.preset << ")\n";
       if (explain)
-        for (const std::string& line : lockworm::bridge::explain_scene(scene)) std::cout << "  " << line << '\n';
+        for (const std::string& line : lockworm::scene::explain_scene(scene)) std::cout << "  " << line << '\n';
       return 0;
     }
     if (*report) {
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
       std::cout << "report: " << (std::filesystem::path(report_dir) / "report.html").string() << '\n';
       return 0;
     }
-    lockworm::bridge::RunOptions options;
+    lockworm::run::RunOptions options;
     options.checkpoint_every = checkpoint_every;
     options.on_warning = [](const std::string& w) { std::cerr << "lockworm: warning: " << w << '\n'; };
     // The browser report, written with the other outputs before DIR appears.
@@ -145,15 +145,15 @@ int main(int argc, char** argv) {
       if (out_dir.empty()) {
         const std::string suffix = ".checkpoint";
         if (!checkpoint_file.ends_with(suffix))
-          throw lockworm::bridge::SceneError("resume: " + checkpoint_file +
+          throw lockworm::scene::SceneError("resume: " + checkpoint_file +
                                              " does not end in .checkpoint; name the output folder with --out");
         out_dir = checkpoint_file.substr(0, checkpoint_file.size() - suffix.size());
       }
-      const auto s = lockworm::bridge::resume_run(checkpoint_file, out_dir, options);
+      const auto s = lockworm::run::resume_run(checkpoint_file, out_dir, options);
       if (!quiet) print_result(s, out_dir);
       return 0;
     }
-    const auto scene = lockworm::bridge::load_scene(scene_file);
+    const auto scene = lockworm::scene::load_scene(scene_file);
     Progress progress(scene.run.duration, !quiet);
     options.on_frame = [&](double t) { progress(t); };
     options.backend = backend;
@@ -167,15 +167,15 @@ int main(int argc, char** argv) {
       options.trace_to = std::strtod(b.c_str(), &end1);
       if (colon == std::string::npos || a.empty() || b.empty() || *end0 != '\0' || *end1 != '\0' ||
           !(options.trace_from >= 0.0) || !(options.trace_to >= options.trace_from))
-        throw lockworm::bridge::SceneError("--trace-window: '" + window +
+        throw lockworm::scene::SceneError("--trace-window: '" + window +
                                            "' is not allowed; allowed: T0:T1 in seconds with 0 <= T0 <= T1");
     }
     if (!trace.empty() && !trace.ends_with(".fst"))
-      throw lockworm::bridge::SceneError("--trace: '" + trace + "' must name a .fst file");
-    const auto s = lockworm::bridge::run_scene(scene, out_dir, options);
+      throw lockworm::scene::SceneError("--trace: '" + trace + "' must name a .fst file");
+    const auto s = lockworm::run::run_scene(scene, out_dir, options);
     if (!quiet) print_result(s, out_dir);
     return 0;
-  } catch (const lockworm::bridge::SceneError& e) {
+  } catch (const lockworm::scene::SceneError& e) {
     std::cerr << "lockworm: error: " << e.what() << '\n';
     return 2;
   } catch (const lockworm::report::ReportError& e) {

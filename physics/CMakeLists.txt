@@ -13,7 +13,6 @@ add_library(lockworm_physics STATIC
   model.cpp
   integrator.cpp
   sine_driver.cpp
-  gait.cpp
 )
 target_include_directories(lockworm_physics PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lockworm_physics PUBLIC Eigen3::Eigen PRIVATE lockworm_cholmod lockworm_warnings)
+target_link_libraries(lockworm_physics PUBLIC Eigen3::Eigen lockworm_anatomy PRIVATE lockworm_cholmod lockworm_warnings)

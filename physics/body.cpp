@@ -11,15 +11,6 @@ namespace lockworm::physics {
 
 namespace {
 
-constexpr int kMusclesPerQuadrant = 24;
-constexpr int kVentralLeftMuscles = 23;
-
-// First index of each quadrant in the 95-muscle order.
-constexpr std::array<int, 4> kQuadrantStart = {0, 24, 48, 71};
-constexpr std::array<const char*, 4> kQuadrantPrefix = {"MDL", "MDR", "MVL", "MVR"};
-
-int quadrant_size(int q) { return q == static_cast<int>(Quadrant::vl) ? kVentralLeftMuscles : kMusclesPerQuadrant; }
-
 Quadrant quadrant_of_angle(double phi) {
   const double d = std::cos(phi);
   const double l = std::sin(phi);
@@ -31,39 +22,6 @@ Quadrant quadrant_of_angle(double phi) {
 
 }  // namespace
 
-const std::vector<std::string>& muscle_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (int q = 0; q < 4; ++q)
-      for (int k = 1; k <= quadrant_size(q); ++k) {
-        std::string n = kQuadrantPrefix[static_cast<std::size_t>(q)];
-        if (k < 10) n += '0';
-        n += std::to_string(k);
-        out.push_back(n);
-      }
-    return out;
-  }();
-  return names;
-}
-
-int muscle_index(const std::string& name) {
-  const auto& names = muscle_names();
-  const auto it = std::find(names.begin(), names.end(), name);
-  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
-Quadrant muscle_quadrant(int muscle) {
-  if (muscle < 0 || muscle >= kMuscleCount) throw std::out_of_range("muscle index " + std::to_string(muscle));
-  int q = 3;
-  while (muscle < kQuadrantStart[static_cast<std::size_t>(q)]) --q;
-  return static_cast<Quadrant>(q);
-}
-
-int muscle_number(int muscle) {
-  const int q = static_cast<int>(muscle_quadrant(muscle));
-  return muscle - kQuadrantStart[static_cast<std::size_t>(q)] + 1;
-}
-
 MuscleMap make_muscle_map(int segments) {
   if (segments < 1) throw std::invalid_argument("muscle map needs at least one segment");
   MuscleMap map;
@@ -74,11 +32,11 @@ MuscleMap make_muscle_map(int segments) {
     for (int s = 0; s < segments; ++s) {
       const double a = static_cast<double>(s) / segments;
       const double b = static_cast<double>(s + 1) / segments;
-      for (int k = 1; k <= kMusclesPerQuadrant; ++k) {
+      for (int k = 1; k <= anatomy::kMusclePlaces; ++k) {
         const double overlap = std::min(b, k / 24.0) - std::max(a, (k - 1) / 24.0);
         if (overlap <= 1e-12) continue;
-        const int number = std::min(k, quadrant_size(q));
-        const int muscle = kQuadrantStart[static_cast<std::size_t>(q)] + number - 1;
+        const auto quadrant = static_cast<Quadrant>(q);
+        const int muscle = anatomy::muscle_at(quadrant, std::min(k, anatomy::quadrant_muscle_count(quadrant)));
         auto& w = table[static_cast<std::size_t>(s)];
         if (!w.empty() && w.back().muscle == muscle)
           w.back().weight += overlap / (b - a);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "anatomy/muscles.hpp"
 #include "physics/params.hpp"
 #include "physics/types.hpp"
 
@@ -17,8 +18,8 @@ namespace lockworm::physics {
 
 enum class SpringKind : std::uint8_t { ring, longitudinal };
 
-// Muscle quadrants: dorsal-left, dorsal-right, ventral-left, ventral-right.
-enum class Quadrant : std::int8_t { none = -1, dl = 0, dr = 1, vl = 2, vr = 3 };
+// The muscle quadrants are the anatomy's (anatomy/muscles.hpp).
+using anatomy::Quadrant;
 
 struct Spring {
   int a = 0;
@@ -41,14 +42,6 @@ struct Geometry {
   std::vector<std::vector<int>> rings;
   int surface_nodes_per_ring = 0;
 };
-
-// The 95 body-wall muscles by their real names, in the order used by every
-// theta vector: MDL01-24, MDR01-24, MVL01-23, MVR01-24 (MVL24 does not exist).
-constexpr int kMuscleCount = 95;
-const std::vector<std::string>& muscle_names();
-int muscle_index(const std::string& name);  // -1 when unknown
-Quadrant muscle_quadrant(int muscle);
-int muscle_number(int muscle);               // 1..24 along the body, head first
 
 // Maps the 95 muscles onto the body segments of any resolution: muscle k of a
 // quadrant spans body fraction [(k-1)/24, k/24]; a segment's activation is

@@ -53,7 +53,7 @@ State Model::make_state(const VecX& positions) const {
   State s;
   s.x = positions;
   s.v = VecX::Zero(positions.size());
-  s.theta = VecX::Zero(kMuscleCount);
+  s.theta = VecX::Zero(anatomy::kMuscleCount);
   return s;
 }
 

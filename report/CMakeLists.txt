@@ -39,5 +39,5 @@ add_custom_command(
 add_library(lockworm_report STATIC report.cpp ${bundle_cpp})
 target_include_directories(lockworm_report PUBLIC ${PROJECT_SOURCE_DIR})
 # bridge: the scene parser; neural: its CSV reader (stimuli.csv).
-target_link_libraries(lockworm_report PUBLIC lockworm_bridge PRIVATE lockworm_neural lockworm_physics
+target_link_libraries(lockworm_report PUBLIC lockworm_scene PRIVATE lockworm_neural lockworm_physics lockworm_anatomy
                       nlohmann_json::nlohmann_json lockworm_warnings)

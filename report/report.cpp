@@ -1,5 +1,7 @@
 #include "report/report.hpp"
 
+#include "anatomy/neurons.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -15,8 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bridge/csv.hpp"
-#include "bridge/scene.hpp"
+#include "neural/csv.hpp"
+#include "scene/scene.hpp"
 #include "physics/body.hpp"
 #include "physics/model.hpp"
 #include "physics/sine_driver.hpp"
@@ -359,9 +361,9 @@ const char* quadrant_name(physics::Quadrant q) {
 // The 95 muscles' theta at the frames: from muscles.csv (a neural run: the
 // engine's theta), else recomputed from the sine driver of the scene (what the
 // body received), else nothing.
-json muscle_data(const fs::path& run_dir, const bridge::Scene& scene, const Frames& frames) {
-  const auto& names = physics::muscle_names();
-  std::vector<double> theta(frames.times.size() * physics::kMuscleCount);
+json muscle_data(const fs::path& run_dir, const scene::Scene& scene, const Frames& frames) {
+  const auto& names = anatomy::muscle_names();
+  std::vector<double> theta(frames.times.size() * anatomy::kMuscleCount);
   json out;
   const fs::path file = run_dir / "muscles.csv";
   if (fs::exists(file)) {
@@ -369,30 +371,30 @@ json muscle_data(const fs::path& run_dir, const bridge::Scene& scene, const Fram
     const std::string what = "the 95 body-wall muscles by name (MDL01..24, MDR01..24, MVL01..23, MVR01..24)";
     // Columns by name, checked before the records are read.
     const auto& header = csv.header();
-    std::vector<int> column_of(physics::kMuscleCount, -1);
+    std::vector<int> column_of(anatomy::kMuscleCount, -1);
     for (std::size_t c = 1; c < header.size(); ++c) {
-      const int m = physics::muscle_index(header[c]);
+      const int m = anatomy::muscle_index(header[c]);
       if (m < 0)
         throw ReportError(csv.where_header() + "column " + std::to_string(c + 1) + " '" + header[c] +
                           "' is not a body-wall muscle; allowed: time_s, then " + what);
       column_of[static_cast<std::size_t>(m)] = static_cast<int>(c - 1);
     }
-    for (int m = 0; m < physics::kMuscleCount; ++m)
+    for (int m = 0; m < anatomy::kMuscleCount; ++m)
       if (column_of[static_cast<std::size_t>(m)] < 0)
         throw ReportError(csv.where_header() + "no column " + names[static_cast<std::size_t>(m)] +
                           "; allowed: time_s, then " + what);
     const Activity a = sample_at_frames(csv, frames.times, "", what);
     for (std::size_t f = 0; f < frames.times.size(); ++f)
-      for (int m = 0; m < physics::kMuscleCount; ++m)
-        theta[f * physics::kMuscleCount + static_cast<std::size_t>(m)] =
+      for (int m = 0; m < anatomy::kMuscleCount; ++m)
+        theta[f * anatomy::kMuscleCount + static_cast<std::size_t>(m)] =
             a.values[f * a.names.size() + static_cast<std::size_t>(column_of[static_cast<std::size_t>(m)])];
     out["source"] = "muscles.csv";
     out["quantity"] = "engine theta (the body receives muscle_gain x theta one neural step later)";
   } else if (!scene.neural.enabled) {
     for (std::size_t f = 0; f < frames.times.size(); ++f) {
       const physics::VecX t = physics::sine_theta(scene.driver, frames.times[f]);
-      for (int m = 0; m < physics::kMuscleCount; ++m)
-        theta[f * physics::kMuscleCount + static_cast<std::size_t>(m)] = t[m];
+      for (int m = 0; m < anatomy::kMuscleCount; ++m)
+        theta[f * anatomy::kMuscleCount + static_cast<std::size_t>(m)] = t[m];
     }
     out["source"] = "sine driver";
     out["quantity"] = "theta of the sine driver (seed eq. 7), recomputed from scene.resolved.json";
@@ -401,9 +403,9 @@ json muscle_data(const fs::path& run_dir, const bridge::Scene& scene, const Fram
   }
   out["names"] = names;
   json quadrants = json::array(), numbers = json::array();
-  for (int m = 0; m < physics::kMuscleCount; ++m) {
-    quadrants.push_back(quadrant_name(physics::muscle_quadrant(m)));
-    numbers.push_back(physics::muscle_number(m));
+  for (int m = 0; m < anatomy::kMuscleCount; ++m) {
+    quadrants.push_back(quadrant_name(anatomy::muscle_quadrant(m)));
+    numbers.push_back(anatomy::muscle_number(m));
   }
   out["quadrants"] = quadrants;
   out["numbers"] = numbers;
@@ -423,7 +425,7 @@ json neuron_data(const fs::path& run_dir, const Frames& frames) {
   std::vector<std::string> classes;
   std::map<std::string, std::vector<std::size_t>> members;
   for (std::size_t n = 0; n < a.names.size(); ++n) {
-    std::string c = neuron_class(a.names[n]);
+    std::string c = anatomy::neuron_class(a.names[n]);
     auto [it, fresh] = members.try_emplace(c);
     if (fresh) classes.push_back(c);
     it->second.push_back(n);
@@ -453,7 +455,7 @@ json stimulus_data(const fs::path& run_dir, double sim_seconds) {
   json out = json::array();
   if (!fs::exists(file)) return out;
   try {
-    const bridge::CsvTable table = bridge::read_csv(file);
+    const neural::CsvTable table = neural::read_csv(file);
     const std::size_t time_column = table.columns({"time_s"})[0];
     const auto named = [&](std::string_view name) { return std::find(table.header.begin(), table.header.end(), name); };
     const auto kind_it = named("kind") != table.header.end() ? named("kind") : named("type");
@@ -461,7 +463,7 @@ json stimulus_data(const fs::path& run_dir, double sim_seconds) {
       throw ReportError(file.string() + ":1: header has no column 'kind' (or 'type'); allowed: a header naming "
                         "time_s and kind (or type), then any columns");
     const auto kind_column = static_cast<std::size_t>(kind_it - table.header.begin());
-    for (const bridge::CsvRecord& record : table.records) {
+    for (const neural::CsvRecord& record : table.records) {
       const std::string& time_text = record.fields[time_column];
       double t = 0.0;
       const auto [stop, ec] = std::from_chars(time_text.data(), time_text.data() + time_text.size(), t);
@@ -478,7 +480,7 @@ json stimulus_data(const fs::path& run_dir, double sim_seconds) {
         if (c != time_column && c != kind_column) fields[table.header[c]] = record.fields[c];
       out.push_back({{"time_s", t}, {"kind", kind}, {"fields", fields}});
     }
-  } catch (const bridge::CsvError& e) {
+  } catch (const neural::CsvError& e) {
     throw ReportError(e.what());
   }
   return out;
@@ -558,38 +560,12 @@ void append_quantised(std::vector<std::uint8_t>& out, double value, double lo, d
   out.push_back(static_cast<std::uint8_t>(bits >> 8));
 }
 
-std::string neuron_class(std::string_view name) {
-  // The motor circuit's units: DB_u3 and the like.
-  if (const std::size_t underscore = name.find('_'); underscore != std::string_view::npos && underscore > 0)
-    return std::string(name.substr(0, underscore));
-  std::string n(name);
-  // Numbered ventral-cord motor neurons: DA1, DA01, VB11, AS3, VC4.
-  static const char* const kNumbered[] = {"AS", "DA", "DB", "DD", "VA", "VB", "VC", "VD"};
-  for (const char* prefix : kNumbered) {
-    const std::string_view p(prefix);
-    const auto digit = [](char c) { return c >= '0' && c <= '9'; };
-    if (n.size() > p.size() && n.starts_with(p) &&
-        std::all_of(n.begin() + static_cast<std::ptrdiff_t>(p.size()), n.end(), digit))
-      return std::string(p);
-  }
-  // Pharyngeal pairs are short: I1L, M2R, MCL.
-  const bool left_or_right = !n.empty() && (n.back() == 'L' || n.back() == 'R');
-  const bool pharyngeal =
-      n.size() == 3 && (n[0] == 'I' || n[0] == 'M') && ((n[1] >= '0' && n[1] <= '9') || n[1] == 'C');
-  if (left_or_right && pharyngeal) return n.substr(0, 2);
-  // Somatic classes are three characters (AVA, RMD, IL1); the suffixes are
-  // L/R (bilateral) and D/V (radial): AVAL, RMDDL, RMED, IL1VR, SABD.
-  if (n.size() > 3 && (n.back() == 'L' || n.back() == 'R')) n.pop_back();
-  if (n.size() > 3 && (n.back() == 'D' || n.back() == 'V')) n.pop_back();
-  return n;
-}
-
 std::string render_report(const fs::path& run_dir) {
   const SummaryFile summary = read_summary(run_dir / "summary.json");
-  bridge::Scene scene;
+  scene::Scene scene;
   try {
-    scene = bridge::load_scene(run_dir / "scene.resolved.json");
-  } catch (const bridge::SceneError& e) {
+    scene = scene::load_scene(run_dir / "scene.resolved.json");
+  } catch (const scene::SceneError& e) {
     throw ReportError(e.what());
   }
   const physics::Model model = physics::Model::worm(scene.physics);

@@ -56,10 +56,4 @@ std::string base64_encode(std::span<const std::uint8_t> bytes);
 // (all lo when hi == lo). The bytes are little-endian.
 void append_quantised(std::vector<std::uint8_t>& out, double value, double lo, double hi);
 
-// The neuron class a name belongs to, for grouping the heatmap: bilateral and
-// radial suffixes dropped (AVAL -> AVA, RMDDL -> RMD, IL1VR -> IL1), numbered
-// motor neurons to their class (DA01, VB11, AS3 -> DA, VB, AS), the motor
-// circuit's units to theirs (DB_u3 -> DB).
-std::string neuron_class(std::string_view name);
-
 }  // namespace lockworm::report

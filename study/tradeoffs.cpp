@@ -11,11 +11,11 @@
 #include <optional>
 #include <sstream>
 
-#include "bridge/backends.hpp"
+#include "engine/factory.hpp"
 #include "hls/lw_host_port.hpp"
 #include "bridge/closed_loop.hpp"
-#include "bridge/scene_model.hpp"
-#include "physics/gait.hpp"
+#include "scene/scene_model.hpp"
+#include "analysis/gait.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
 
@@ -156,7 +156,7 @@ std::vector<Setting> settings(bool quick) {
 
 // What a run leaves for the comparison: the samples on the common grid.
 struct Trace {
-  std::vector<physics::MidlineFrame> frames;
+  std::vector<analysis::MidlineFrame> frames;
   std::vector<std::vector<double>> kymograph;  // per sample: curvature x length at the grid points
   std::vector<std::vector<double>> potentials; // per sample: V of every neuron (mV)
   double wall_seconds = 0.0;
@@ -171,8 +171,8 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-physics::MidlineFrame midline(const physics::Model& model, const physics::State& s) {
-  physics::MidlineFrame f;
+analysis::MidlineFrame midline(const physics::Model& model, const physics::State& s) {
+  analysis::MidlineFrame f;
   f.time = s.time;
   for (const physics::Vec3& c : physics::ring_centres(model, s.x)) f.points.emplace_back(c.x(), c.y());
   return f;
@@ -182,7 +182,7 @@ physics::MidlineFrame midline(const physics::Model& model, const physics::State&
 // linear interpolation between the interior midline points: a
 // resolution-independent kymograph row.
 std::vector<double> kymograph_row(const std::vector<Eigen::Vector2d>& pts, double body_length) {
-  const std::vector<double> kappa = physics::midline_curvature(pts);
+  const std::vector<double> kappa = analysis::midline_curvature(pts);
   std::vector<double> arc(pts.size(), 0.0);
   for (std::size_t i = 1; i < pts.size(); ++i) arc[i] = arc[i - 1] + (pts[i] - pts[i - 1]).norm();
   const double total = arc.back();
@@ -204,22 +204,22 @@ std::vector<double> kymograph_row(const std::vector<Eigen::Vector2d>& pts, doubl
   return row;
 }
 
-Trace run_setting(const bridge::Scene& scene, const Knobs& knobs, double duration) {
+Trace run_setting(const scene::Scene& scene, const Knobs& knobs, double duration) {
   const physics::Model model = physics::Model::worm(scene.physics);
   physics::State state = model.initial_state(scene.pose);
   physics::Stepper stepper(model);
   // The study's scenes have no stimuli: the sensory channels feel nothing.
-  const neural::Circuit circuit = bridge::scene_circuit(scene);
-  const bridge::NeuralDriver& nd = scene.neural;
-  const auto backend = knobs.formats ? neural::make_backend(knobs.backend, circuit.network, nd.neural_dt, *knobs.formats)
-                                     : neural::make_backend(knobs.backend, circuit.network, nd.neural_dt);
-  neural::SensoryParams sp;
+  const neural::Circuit circuit = scene::scene_circuit(scene);
+  const scene::NeuralDriver& nd = scene.neural;
+  const auto backend = knobs.formats ? engine::make_backend(knobs.backend, circuit.network, nd.neural_dt, *knobs.formats)
+                                     : engine::make_backend(knobs.backend, circuit.network, nd.neural_dt);
+  bridge::SensoryParams sp;
   sp.stretch_gain_mV = nd.stretch_gain_mV;
   sp.command_mV = nd.command_mV;
   sp.command = nd.command;
-  const neural::SensoryEncoder encoder(model, circuit, sp);
+  const bridge::SensoryEncoder encoder(model, circuit, sp);
   const int per_tick = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));
-  neural::ClosedLoop loop(model, state, stepper, *backend, encoder, neural::LoopSettings{per_tick, nd.muscle_gain});
+  bridge::ClosedLoop loop(model, state, stepper, *backend, encoder, bridge::LoopSettings{per_tick, nd.muscle_gain});
   const auto ticks = static_cast<std::int64_t>(std::llround(duration / nd.neural_dt));
   const auto ticks_per_sample = static_cast<std::int64_t>(std::llround(kSamplePeriod / nd.neural_dt));
 
@@ -241,7 +241,7 @@ Trace run_setting(const bridge::Scene& scene, const Knobs& knobs, double duratio
     }
   } catch (const physics::DivergenceError& e) {
     t.divergence = e.what();
-  } catch (const neural::NeuralDivergenceError& e) {
+  } catch (const engine::NeuralDivergenceError& e) {
     t.divergence = e.what();
   }
   t.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -472,7 +472,7 @@ std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
   if (!fs::is_regular_file(options.scene))
     throw StudyError("--scene: " + options.scene.string() + " is not a file (default: scenes/crawl-neural.json, "
                      "relative to the working folder)");
-  const bridge::Scene base = bridge::load_scene(options.scene);
+  const scene::Scene base = scene::load_scene(options.scene);
   if (!base.neural.enabled)
     throw StudyError("--scene: " + options.scene.string() + " has driver.type sine; the study needs a neural scene");
   for (const fs::path& p : {options.csv, options.svg, options.markdown}) {
@@ -483,7 +483,7 @@ std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
   std::vector<SettingResult> rows;
   std::optional<Trace> reference;
   for (const Setting& s : settings(options.quick)) {
-    bridge::Scene scene = base;
+    scene::Scene scene = base;
     physics::ModelParams& p = scene.physics;
     p.integrator = s.knobs.integrator;
     p.dt = s.knobs.dt;
@@ -518,7 +518,7 @@ std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
       if (!reference) throw StudyError("the reference setting diverged: " + r.error);
     } else {
       const Eigen::Vector2d heading(std::cos(scene.pose.heading), std::sin(scene.pose.heading));
-      const physics::GaitMetrics g = physics::measure_gait(t.frames, heading);
+      const analysis::GaitMetrics g = analysis::measure_gait(t.frames, heading);
       r.speed_mm_s = 1e3 * g.speed_m_per_s;
       r.frequency_hz = g.frequency_hz;
       r.wavelength = g.wavelength_body_lengths;
@@ -529,7 +529,7 @@ std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
                          std::to_string(ref.frames.size()) + " (the time grids differ)");
       double sum = 0.0;
       for (std::size_t k = 0; k < t.frames.size(); ++k)
-        sum += (physics::wire_centroid(t.frames[k].points) - physics::wire_centroid(ref.frames[k].points)).squaredNorm();
+        sum += (analysis::wire_centroid(t.frames[k].points) - analysis::wire_centroid(ref.frames[k].points)).squaredNorm();
       r.centroid_rms_um = 1e6 * std::sqrt(sum / static_cast<double>(t.frames.size()));
       r.kymograph_rms = rms_of(t.kymograph, ref.kymograph);
       r.neuron_rms_mV = rms_of(t.potentials, ref.potentials);

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "bridge/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace lockworm::study {
 

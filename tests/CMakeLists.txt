@@ -12,12 +12,12 @@ endfunction()
 lockworm_test(test_springs   SOURCES physics/test_springs.cpp   LIBS lockworm_physics LABELS unit)
 lockworm_test(test_fem       SOURCES physics/test_fem.cpp       LIBS lockworm_physics LABELS unit)
 lockworm_test(test_contact   SOURCES physics/test_contact.cpp   LIBS lockworm_physics LABELS unit)
-lockworm_test(test_gait      SOURCES physics/test_gait.cpp      LIBS lockworm_physics LABELS unit)
+lockworm_test(test_gait      SOURCES analysis/test_gait.cpp     LIBS lockworm_analysis LABELS unit)
 lockworm_test(test_body      SOURCES physics/test_body.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_dynamics  SOURCES physics/test_dynamics.cpp  LIBS lockworm_physics LABELS unit)
 lockworm_test(test_drag      SOURCES physics/test_drag.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_obstacles SOURCES physics/test_obstacles.cpp LIBS lockworm_physics LABELS unit)
-lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_physics LABELS system)
+lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_analysis LABELS system)
 
 # The command-line program end to end (also under the sanitizers).
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
@@ -25,22 +25,18 @@ set_tests_properties(cli PROPERTIES LABELS "unit")
 
 # The neural engine: formats, RTL vs HLS equivalence, dynamics, the
 # connectome (the real one on both engines is a system test: ~30 s).
-add_library(lockworm_test_support STATIC neural/random_engine.cpp)
-target_include_directories(lockworm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lockworm_test_support PUBLIC lockworm_hls PRIVATE lockworm_warnings)
-
 lockworm_test(test_formats SOURCES neural/test_formats.cpp LIBS lockworm_hls LABELS unit)
 target_compile_definitions(test_formats PRIVATE LOCKWORM_RTL_DIR="${LOCKWORM_RTL_DIR}")
-lockworm_test(test_engine  SOURCES neural/test_engine.cpp  LIBS lockworm_rtl lockworm_test_support LABELS unit)
+lockworm_test(test_engine  SOURCES engine/test_engine.cpp  LIBS lockworm_engine LABELS unit)
 lockworm_test(test_network SOURCES neural/test_network.cpp LIBS lockworm_neural LABELS unit)
 # The fixed-point widths as a parameter: quantisation, the backend factory,
 # rtl vs hls at V Q7.6 / K Q1.10, the scene key driver.engine_formats.
-lockworm_test(test_engine_formats SOURCES neural/test_engine_formats.cpp
-              LIBS lockworm_bridge lockworm_neural lockworm_rtl LABELS unit)
-lockworm_test(test_float_backend SOURCES neural/test_float_backend.cpp LIBS lockworm_neural LABELS unit)
+lockworm_test(test_engine_formats SOURCES engine/test_engine_formats.cpp
+              LIBS lockworm_run lockworm_engine LABELS unit)
+lockworm_test(test_float_backend SOURCES engine/test_float_backend.cpp LIBS lockworm_engine LABELS unit)
 lockworm_test(test_connectome SOURCES neural/test_connectome.cpp LIBS lockworm_neural lockworm_physics LABELS unit)
-lockworm_test(test_engine_connectome SOURCES neural/test_engine_connectome.cpp
-              LIBS lockworm_neural lockworm_rtl LABELS system)
+lockworm_test(test_engine_connectome SOURCES engine/test_engine_connectome.cpp
+              LIBS lockworm_run LABELS system)
 
 # The RTL under a second simulator and as a synthesised netlist (tests/rtl),
 # and the iCE40 board top's SPI host link (tests/fpga).
@@ -49,15 +45,15 @@ add_subdirectory(fpga)
 
 # The lockstep closed loop on every backend (2 s of rtl and hls bodies per
 # circuit: a system test).
-lockworm_test(test_closed_loop SOURCES neural/test_closed_loop.cpp LIBS lockworm_neural lockworm_rtl LABELS system)
+lockworm_test(test_closed_loop SOURCES bridge/test_closed_loop.cpp LIBS lockworm_run LABELS system)
 
 # Experiments: ablation, stimuli and scene keys (unit); the example scenes
 # end to end with their measured effect (system).
-lockworm_test(test_stimuli SOURCES bridge/test_stimuli.cpp bridge/test_wcon.cpp LIBS lockworm_bridge lockworm_neural LABELS unit)
-lockworm_test(test_checkpoint SOURCES bridge/test_checkpoint.cpp LIBS lockworm_bridge lockworm_neural LABELS unit)
-lockworm_test(test_obstacle_scene SOURCES bridge/test_obstacle_scene.cpp LIBS lockworm_bridge LABELS unit)
-lockworm_test(test_experiments SOURCES bridge/test_experiments.cpp bridge/test_sensory_experiments.cpp
-              LIBS lockworm_bridge LABELS system)
+lockworm_test(test_stimuli SOURCES scene/test_stimuli.cpp run/test_wcon.cpp LIBS lockworm_run LABELS unit)
+lockworm_test(test_checkpoint SOURCES run/test_checkpoint.cpp LIBS lockworm_run LABELS unit)
+lockworm_test(test_obstacle_scene SOURCES scene/test_obstacle_scene.cpp LIBS lockworm_run LABELS unit)
+lockworm_test(test_experiments SOURCES run/test_experiments.cpp run/test_sensory_experiments.cpp
+              LIBS lockworm_run LABELS system)
 target_compile_definitions(test_experiments PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
 # The browser report: its data encoding (unit), a real page in headless

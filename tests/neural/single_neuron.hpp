@@ -2,7 +2,7 @@
 // dynamics tests of every backend.
 #pragma once
 
-#include "bridge/network.hpp"
+#include "neural/network.hpp"
 
 namespace lockworm::test {
 

@@ -16,8 +16,8 @@
 #include <string_view>
 #include <vector>
 
-#include "bridge/connectome.hpp"
-#include "bridge/csv.hpp"
+#include "neural/connectome.hpp"
+#include "neural/csv.hpp"
 #include "physics/body.hpp"
 
 #ifndef LOCKWORM_CONNECTOME_DIR
@@ -28,8 +28,8 @@ namespace lockworm::neural {
 namespace {
 
 namespace fs = std::filesystem;
-using bridge::CsvError;
-using bridge::parse_csv;
+using neural::CsvError;
+using neural::parse_csv;
 
 const fs::path kTables = LOCKWORM_CONNECTOME_DIR;
 
@@ -94,7 +94,7 @@ TEST(Csv, MissingColumnNamesWhatIsNeeded) {
 
 TEST(Csv, MissingFileIsNamed) {
   try {
-    bridge::read_csv("/nonexistent/lockworm/table.csv");
+    neural::read_csv("/nonexistent/lockworm/table.csv");
     FAIL() << "no error";
   } catch (const CsvError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/lockworm/table.csv: cannot open"), std::string::npos);
@@ -172,7 +172,7 @@ TEST_F(PublishedConnectome, TotalsMatchTheReadme) {
 
 TEST_F(PublishedConnectome, NeuronsAreTheSomaticRowsInFileOrder) {
   const Network net = load_connectome(counting_options());
-  const auto table = bridge::read_csv(kTables / "neurons.csv");
+  const auto table = neural::read_csv(kTables / "neurons.csv");
   const auto cols = table.columns({"neuron", "system"});
   std::vector<std::string> somatic;
   for (const auto& rec : table.records)
@@ -193,7 +193,7 @@ TEST_F(PublishedConnectome, ChemicalSynapsesCarryTheVarshneyCounts) {
     EXPECT_TRUE(by_pair.emplace(key, &s).second) << "duplicate " << key.first << " -> " << key.second;
   }
   // Every Varshney chemical row, as listed.
-  const auto table = bridge::read_csv(kTables / "varshney2011_neuron_neuron.csv");
+  const auto table = neural::read_csv(kTables / "varshney2011_neuron_neuron.csv");
   const auto cols = table.columns({"pre", "post", "type", "synapses"});
   int rows = 0;
   for (const auto& rec : table.records) {
@@ -250,7 +250,7 @@ TEST_F(PublishedConnectome, GapJunctionsAreOneSymmetricRecordPerPair) {
   }
   // Every electrical row, in either direction, lands on its pair's record
   // with its own count, so the published table is symmetric as the README says.
-  const auto table = bridge::read_csv(kTables / "varshney2011_neuron_neuron.csv");
+  const auto table = neural::read_csv(kTables / "varshney2011_neuron_neuron.csv");
   const auto cols = table.columns({"pre", "post", "type", "synapses"});
   std::map<std::pair<int, int>, int> directions;
   for (const auto& rec : table.records) {
@@ -272,12 +272,12 @@ TEST_F(PublishedConnectome, GapJunctionsAreOneSymmetricRecordPerPair) {
 
 TEST_F(PublishedConnectome, EveryBodyWallMuscleIsDrivenFromTheRightSide) {
   const Network net = load_connectome(counting_options());
-  std::vector<int> excitatory_inputs(physics::kMuscleCount, 0);
+  std::vector<int> excitatory_inputs(anatomy::kMuscleCount, 0);
   for (const auto& j : net.muscle) {
     ASSERT_GE(j.muscle, 0);
-    ASSERT_LT(j.muscle, physics::kMuscleCount);
+    ASSERT_LT(j.muscle, anatomy::kMuscleCount);
     const std::string& neuron = net.neurons.at(j.neuron).name;
-    const std::string muscle = physics::muscle_names()[j.muscle];
+    const std::string muscle = anatomy::muscle_names()[j.muscle];
     const std::string cls = cell_class(neuron);
     if (j.weight > 0) ++excitatory_inputs[j.muscle];
     // Dorsal cord: DA, DB, AS (cholinergic) and DD (GABA); ventral: VA, VB, VD.
@@ -295,8 +295,8 @@ TEST_F(PublishedConnectome, EveryBodyWallMuscleIsDrivenFromTheRightSide) {
     }
     EXPECT_EQ(j.weight, std::round(j.weight));  // count x 1
   }
-  for (int m = 0; m < physics::kMuscleCount; ++m)
-    EXPECT_GT(excitatory_inputs[m], 0) << physics::muscle_names()[m] << " gets no excitatory input";
+  for (int m = 0; m < anatomy::kMuscleCount; ++m)
+    EXPECT_GT(excitatory_inputs[m], 0) << anatomy::muscle_names()[m] << " gets no excitatory input";
 }
 
 TEST_F(PublishedConnectome, DefaultsKeepTheEulerStepMonotoneAtOneMillisecond) {

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "bridge/network.hpp"
+#include "neural/network.hpp"
 #include "tests/neural/single_neuron.hpp"
 #include "hls/lw_host_port.hpp"
 

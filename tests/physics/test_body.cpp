@@ -12,16 +12,16 @@
 namespace lp = lockworm::physics;
 
 TEST(Muscles, NinetyFiveRealNamesWithoutMVL24) {
-  const auto& names = lp::muscle_names();
+  const auto& names = lockworm::anatomy::muscle_names();
   ASSERT_EQ(names.size(), 95u);
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), 95u);
   EXPECT_EQ(names.front(), "MDL01");
   EXPECT_EQ(names.back(), "MVR24");
-  EXPECT_GE(lp::muscle_index("MVL23"), 0);
-  EXPECT_EQ(lp::muscle_index("MVL24"), -1);
-  EXPECT_EQ(lp::muscle_index("MDX01"), -1);
-  EXPECT_EQ(lp::muscle_quadrant(lp::muscle_index("MVR07")), lp::Quadrant::vr);
-  EXPECT_EQ(lp::muscle_number(lp::muscle_index("MDR13")), 13);
+  EXPECT_GE(lockworm::anatomy::muscle_index("MVL23"), 0);
+  EXPECT_EQ(lockworm::anatomy::muscle_index("MVL24"), -1);
+  EXPECT_EQ(lockworm::anatomy::muscle_index("MDX01"), -1);
+  EXPECT_EQ(lockworm::anatomy::muscle_quadrant(lockworm::anatomy::muscle_index("MVR07")), lp::Quadrant::vr);
+  EXPECT_EQ(lockworm::anatomy::muscle_number(lockworm::anatomy::muscle_index("MDR13")), 13);
 }
 
 TEST(Muscles, MapCoversEverySegmentAtEveryResolution) {
@@ -32,13 +32,13 @@ TEST(Muscles, MapCoversEverySegmentAtEveryResolution) {
         double sum = 0.0;
         for (const auto& w : map.segment_muscles[static_cast<std::size_t>(q)][static_cast<std::size_t>(s)]) {
           sum += w.weight;
-          EXPECT_EQ(static_cast<int>(lp::muscle_quadrant(w.muscle)), q);
+          EXPECT_EQ(static_cast<int>(lockworm::anatomy::muscle_quadrant(w.muscle)), q);
         }
         EXPECT_NEAR(sum, 1.0, 1e-12) << rings << " rings, quadrant " << q << ", segment " << s;
       }
     // Activating one muscle activates the part of the body it spans.
-    lp::VecX theta = lp::VecX::Zero(lp::kMuscleCount);
-    theta[lp::muscle_index("MDL12")] = 1.0;
+    lp::VecX theta = lp::VecX::Zero(lockworm::anatomy::kMuscleCount);
+    theta[lockworm::anatomy::muscle_index("MDL12")] = 1.0;
     double covered = 0.0;
     for (int s = 0; s < rings - 1; ++s) covered += map.segment_theta(lp::Quadrant::dl, s, theta) / (rings - 1);
     EXPECT_NEAR(covered, 1.0 / 24.0, 1e-12) << rings << " rings";

@@ -2,7 +2,7 @@
 // floor moves the worm forward, and the reversed wave moves it backward.
 #include <gtest/gtest.h>
 
-#include "physics/gait.hpp"
+#include "analysis/gait.hpp"
 #include "physics/integrator.hpp"
 #include "physics/sine_driver.hpp"
 
@@ -10,13 +10,13 @@ namespace lp = lockworm::physics;
 
 namespace {
 
-lp::GaitMetrics crawl(const lp::ModelParams& p, lp::SineDriverParams drive, lp::LyingSide side, double seconds) {
+lockworm::analysis::GaitMetrics crawl(const lp::ModelParams& p, lp::SineDriverParams drive, lp::LyingSide side, double seconds) {
   const lp::Model m = lp::Model::worm(p);
   lp::Stepper stepper(m);
   lp::State s = m.initial_state({0.0, 0.0, 0.0, side});
-  std::vector<lp::MidlineFrame> frames;
+  std::vector<lockworm::analysis::MidlineFrame> frames;
   auto record = [&] {
-    lp::MidlineFrame f{s.time, {}};
+    lockworm::analysis::MidlineFrame f{s.time, {}};
     for (const auto& c : lp::ring_centres(m, s.x)) f.points.emplace_back(c.x(), c.y());
     frames.push_back(f);
   };
@@ -27,7 +27,7 @@ lp::GaitMetrics crawl(const lp::ModelParams& p, lp::SineDriverParams drive, lp::
     stepper.step(s);
     if ((k + 1) % 20 == 0) record();
   }
-  return lp::measure_gait(frames, {1.0, 0.0});
+  return lockworm::analysis::measure_gait(frames, {1.0, 0.0});
 }
 
 }  // namespace

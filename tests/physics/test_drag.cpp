@@ -11,6 +11,9 @@
 #include "physics/model.hpp"
 
 namespace lockworm::physics {
+
+using namespace lockworm::anatomy;
+
 namespace {
 
 Model drifting_worm() {

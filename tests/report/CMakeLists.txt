@@ -8,7 +8,7 @@
 #    report is then played back in Chromium (report_browser_playback) to
 #    measure the frame rate.
 add_executable(test_report test_report.cpp)
-target_link_libraries(test_report PRIVATE lockworm_report lockworm_bridge lockworm_neural lockworm_physics
+target_link_libraries(test_report PRIVATE lockworm_report lockworm_run lockworm_neural lockworm_physics
                       GTest::gtest_main lockworm_warnings)
 gtest_discover_tests(test_report TEST_PREFIX "report." PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 

@@ -21,13 +21,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bridge/csv.hpp"
-#include "bridge/run.hpp"
-#include "bridge/scene.hpp"
+#include "neural/csv.hpp"
+#include "run/run.hpp"
+#include "scene/scene.hpp"
 #include "physics/body.hpp"
 #include "physics/model.hpp"
 #include "physics/sine_driver.hpp"
 #include "report/report.hpp"
+#include "anatomy/neurons.hpp"
+#include "anatomy/neurons.hpp"
 
 namespace {
 
@@ -108,7 +110,7 @@ json embedded_data(const std::string& html) {
 }
 
 std::vector<std::vector<double>> csv_numbers(const fs::path& file) {
-  const auto table = lockworm::bridge::read_csv(file);
+  const auto table = lockworm::neural::read_csv(file);
   std::vector<std::vector<double>> rows;
   for (const auto& r : table.records) {
     std::vector<double> row;
@@ -140,18 +142,18 @@ class Report : public ::testing::Test {
     fs::create_directories(root);
     sine_run = root / "sine";
     neural_run = root / "neural";
-    const auto sine = lockworm::bridge::parse_scene(
+    const auto sine = lockworm::scene::parse_scene(
         json::parse(R"({"worm": {"rings": 13}, "run": {"duration_s": 0.05, "trajectory_every": 5}})"), "sine.json");
-    lockworm::bridge::RunOptions with_report;
+    lockworm::run::RunOptions with_report;
     with_report.before_commit = [](const fs::path& staging) {
       lockworm::report::write_report(staging, staging / "report.html");
     };
-    lockworm::bridge::run_scene(sine, sine_run, with_report);
-    const auto neural = lockworm::bridge::parse_scene(json::parse(R"({"worm": {"rings": 13, "lying_on": "left"},
+    lockworm::run::run_scene(sine, sine_run, with_report);
+    const auto neural = lockworm::scene::parse_scene(json::parse(R"({"worm": {"rings": 13, "lying_on": "left"},
         "driver": {"type": "neural", "circuit": "motor-circuit", "backend": "hls"},
         "run": {"duration_s": 0.05, "trajectory_every": 10}})"),
                                                       "neural.json");
-    lockworm::bridge::run_scene(neural, neural_run, with_report);
+    lockworm::run::run_scene(neural, neural_run, with_report);
   }
   static void TearDownTestSuite() { fs::remove_all(root); }
 
@@ -208,12 +210,12 @@ TEST_F(Report, PositionsAndTimesRoundTripTheTrajectoryCsv) {
 
 TEST_F(Report, RingsAndMusclesComeFromTheBodyModel) {
   const json data = embedded_data(read_text(sine_run / "report.html"));
-  const auto scene = lockworm::bridge::load_scene(sine_run / "scene.resolved.json");
+  const auto scene = lockworm::scene::load_scene(sine_run / "scene.resolved.json");
   const auto model = lockworm::physics::Model::worm(scene.physics);
   EXPECT_EQ(data["body"]["rings"], json(model.geometry().rings));
   EXPECT_EQ(data["body"]["surface_nodes_per_ring"], 4);
   EXPECT_EQ(data["body"]["lying_on"], "ventral");
-  EXPECT_EQ(data["muscles"]["names"], json(lockworm::physics::muscle_names()));
+  EXPECT_EQ(data["muscles"]["names"], json(lockworm::anatomy::muscle_names()));
   EXPECT_EQ(data["muscles"]["quadrants"][0], "DL");
   EXPECT_EQ(data["muscles"]["quadrants"][94], "VR");
   EXPECT_EQ(data["muscles"]["numbers"][70], 23);  // MVL23, the last ventral-left muscle
@@ -224,7 +226,7 @@ TEST_F(Report, SineRunMusclesAreTheDriverThetaAndNeuronsAreAbsent) {
   EXPECT_TRUE(data["neurons"].is_null());
   EXPECT_EQ(data["driver"], "sine");
   ASSERT_EQ(data["muscles"]["source"], "sine driver");
-  const auto scene = lockworm::bridge::load_scene(sine_run / "scene.resolved.json");
+  const auto scene = lockworm::scene::load_scene(sine_run / "scene.resolved.json");
   const auto times = decode_float64(data["frames"]["time_s"]);
   const auto theta = decode_uint16(data["muscles"]["values"]);
   ASSERT_EQ(theta.size(), times.size() * 95);
@@ -239,7 +241,7 @@ TEST_F(Report, SineRunMusclesAreTheDriverThetaAndNeuronsAreAbsent) {
 TEST_F(Report, NeuralChannelsAreTheCsvRecordsNearestEachFrame) {
   const json data = embedded_data(read_text(neural_run / "report.html"));
   const auto times = decode_float64(data["frames"]["time_s"]);
-  const auto neuron_table = lockworm::bridge::read_csv(neural_run / "neurons.csv");
+  const auto neuron_table = lockworm::neural::read_csv(neural_run / "neurons.csv");
   const auto neuron_rows = csv_numbers(neural_run / "neurons.csv");
   const auto muscle_rows = csv_numbers(neural_run / "muscles.csv");
   ASSERT_EQ(neuron_rows.size(), 50u);
@@ -276,16 +278,16 @@ TEST_F(Report, NeuralChannelsAreTheCsvRecordsNearestEachFrame) {
     file_order.push_back(neuron_table.header[c].substr(0, neuron_table.header[c].size() - 3));
   std::vector<std::string> classes;
   for (const std::string& name : file_order) {
-    const std::string k = lockworm::report::neuron_class(name);
+    const std::string k = lockworm::anatomy::neuron_class(name);
     if (std::find(classes.begin(), classes.end(), k) == classes.end()) classes.push_back(k);
   }
   std::vector<std::string> expected_names;
   for (const std::string& k : classes)
     for (const std::string& name : file_order)
-      if (lockworm::report::neuron_class(name) == k) expected_names.push_back(name);
+      if (lockworm::anatomy::neuron_class(name) == k) expected_names.push_back(name);
   EXPECT_EQ(neurons["names"], json(expected_names));
   for (std::size_t i = 0; i < count; ++i)
-    EXPECT_EQ(neurons["classes"][i], lockworm::report::neuron_class(neurons["names"][i].get<std::string>()));
+    EXPECT_EQ(neurons["classes"][i], lockworm::anatomy::neuron_class(neurons["names"][i].get<std::string>()));
   // The motor circuit interleaves classes unit by unit (DB_u1, VB_u1, ...), so
   // grouping changes the order.
   EXPECT_NE(expected_names, file_order);
@@ -586,7 +588,7 @@ TEST(NeuronClass, NamesFromTheConnectomeAndTheMotorCircuit) {
       {"M2R", "M2"},   {"MCL", "MC"},   {"M4", "M4"},       {"I3", "I3"},     {"DB_u3", "DB"},  {"AVB", "AVB"},
       {"DVA", "DVA"},  {"PVR", "PVR"},  {"RID", "RID"},     {"OLLL", "OLL"},  {"URYDL", "URY"}, {"ALA", "ALA"},
   };
-  for (const auto& [name, cls] : cases) EXPECT_EQ(lockworm::report::neuron_class(name), cls) << name;
+  for (const auto& [name, cls] : cases) EXPECT_EQ(lockworm::anatomy::neuron_class(name), cls) << name;
 }
 
 }  // namespace

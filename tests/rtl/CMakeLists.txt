@@ -8,7 +8,7 @@ find_program(VVP vvp REQUIRED)
 find_program(YOSYS yosys REQUIRED)
 
 add_executable(lw_make_vectors make_vectors.cpp)
-target_link_libraries(lw_make_vectors PRIVATE lockworm_rtl lockworm_test_support lockworm_warnings)
+target_link_libraries(lw_make_vectors PRIVATE lockworm_engine lockworm_warnings)
 
 set(check_script ${CMAKE_CURRENT_SOURCE_DIR}/check_vectors.cmake)
 set(bench ${CMAKE_CURRENT_SOURCE_DIR}/tb_lw_engine.sv)

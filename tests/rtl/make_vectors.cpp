@@ -31,8 +31,8 @@
 #include <string>
 #include <string_view>
 
-#include "bridge/rtl_host_port.hpp"
-#include "tests/neural/random_engine.hpp"
+#include "engine/rtl_host_port.hpp"
+#include "hls/random_image.hpp"
 
 namespace lockworm {
 namespace {
@@ -42,12 +42,12 @@ using hls::address;
 
 struct Case {
   const char* name;
-  test::RandomSpec spec;  // neurons, entries, muscles, muscle entries, extreme fraction
+  hls::RandomSpec spec;  // neurons, entries, muscles, muscle entries, extreme fraction
   int steps;
   uint64_t seed;
 };
 
-// Seeds differ from tests/neural/test_engine.cpp so that these vectors add
+// Seeds differ from tests/engine/test_engine.cpp so that these vectors add
 // networks rather than repeat them.
 const Case kRtlCases[] = {
     {"one_neuron", {1, 5, 1, 2, 0.2}, 24, 301},
@@ -130,10 +130,10 @@ class Recorder final : public hls::HostPort {
   std::ostream& hls_out_;
   std::ostream& rtl_out_;
   hls::HlsHostPort hls_;
-  neural::RtlHostPort rtl_;
+  engine::RtlHostPort rtl_;
 };
 
-// The same traffic as tests/neural/test_engine.cpp (load, then per step new
+// The same traffic as tests/engine/test_engine.cpp (load, then per step new
 // inputs, start, read every output), after a short probe of the identity,
 // the capacities and the sticky access-error bit, which the netlist must
 // also get right.
@@ -152,15 +152,15 @@ void record(const Case& c, std::ostream& vec, Recorder& port) {
   std::mt19937_64 rng(c.seed);
   auto config = std::make_unique<hls::EngineConfig>();
   auto state = std::make_unique<hls::EngineState>();
-  test::random_engine(rng, c.spec, *config, *state);
+  hls::random_engine(rng, c.spec, *config, *state);
   vec << "# configuration\n";
   hls::load(port, *config, *state);
   for (int step = 0; step < c.steps; ++step) {
     vec << "# step " << step << "\n";
-    for (const auto& [addr, data] : test::random_inputs(rng, c.spec.neurons, c.spec.extreme_fraction))
+    for (const auto& [addr, data] : hls::random_inputs(rng, c.spec.neurons, c.spec.extreme_fraction))
       port.write(addr, data);
     port.step();
-    test::read_outputs(port, c.spec.neurons, c.spec.muscles);
+    hls::read_outputs(port, c.spec.neurons, c.spec.muscles);
   }
 }
 

@@ -11,7 +11,7 @@ target_include_directories(lockworm_stability_cell PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lockworm_stability_cell PUBLIC lockworm_physics PRIVATE lockworm_warnings)
 
 add_executable(test_stability test_stability.cpp test_neural_stability.cpp)
-target_link_libraries(test_stability PRIVATE lockworm_stability_cell lockworm_neural lockworm_rtl GTest::gtest_main
+target_link_libraries(test_stability PRIVATE lockworm_stability_cell lockworm_bridge GTest::gtest_main
                       lockworm_warnings)
 gtest_discover_tests(test_stability TEST_FILTER "*Fast*" PROPERTIES LABELS "stability-fast;system"
                      DISCOVERY_TIMEOUT 60)
@@ -19,7 +19,7 @@ gtest_discover_tests(test_stability TEST_FILTER "*Full*" PROPERTIES LABELS "stab
                      DISCOVERY_TIMEOUT 60)
 
 add_executable(test_fixed_point_extremes test_fixed_point_extremes.cpp)
-target_link_libraries(test_fixed_point_extremes PRIVATE lockworm_rtl lockworm_test_support GTest::gtest_main
+target_link_libraries(test_fixed_point_extremes PRIVATE lockworm_engine GTest::gtest_main
                       lockworm_warnings)
 gtest_discover_tests(test_fixed_point_extremes PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 

@@ -1,5 +1,5 @@
 // Fixed-point extremes of the neural engine, RTL (Verilator) against HLS.
-// tests/neural/test_engine.cpp already runs random images in which a share
+// tests/engine/test_engine.cpp already runs random images in which a share
 // of every value sits at a format limit, mixed with ordinary values. What it
 // leaves to chance is an image where *every* field is at the same rail at
 // once, which is what drives each saturating sum (S, P) and each V/K
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "bridge/rtl_host_port.hpp"
-#include "tests/neural/random_engine.hpp"
+#include "engine/rtl_host_port.hpp"
+#include "hls/random_image.hpp"
 
 namespace lockworm {
 namespace {
@@ -97,7 +97,7 @@ std::vector<uint32_t> run_both(const hls::Formats& f, const Corner& c, int steps
   auto st = std::make_unique<hls::EngineState>();
   build(f, c, *cfg, *st);
   hls::HlsHostPort golden(f);
-  neural::RtlHostPort rtl({}, f);
+  engine::RtlHostPort rtl({}, f);
   hls::load(golden, f, *cfg, *st);
   hls::load(rtl, f, *cfg, *st);
   const uint32_t drive = hls::low_bits(static_cast<uint32_t>(word(c.value, f.v_width())), f.v_width());
@@ -109,8 +109,8 @@ std::vector<uint32_t> run_both(const hls::Formats& f, const Corner& c, int steps
       rtl.write(a, drive);
     }
     EXPECT_EQ(rtl.step(), golden.step()) << c.name << ": cycles at step " << step;
-    want = test::read_outputs(golden, kNeurons, kMuscles);
-    const auto got = test::read_outputs(rtl, kNeurons, kMuscles);
+    want = hls::read_outputs(golden, kNeurons, kMuscles);
+    const auto got = hls::read_outputs(rtl, kNeurons, kMuscles);
     EXPECT_EQ(got, want) << c.name << ": outputs differ at step " << step;
   }
   return want;
@@ -163,13 +163,13 @@ TEST(FixedPointExtremes, NegativeRailsPinNotWrap) {
     cfg->muscle_alpha = k_hi;
     cfg->theta_max = k_hi;
     hls::HlsHostPort golden(f);
-    neural::RtlHostPort rtl({}, f);
+    engine::RtlHostPort rtl({}, f);
     hls::load(golden, f, *cfg, *st);
     hls::load(rtl, f, *cfg, *st);
     for (int step = 0; step < 20; ++step) {
       EXPECT_EQ(rtl.step(), golden.step());
-      const auto want = test::read_outputs(golden, kNeurons, kMuscles);
-      ASSERT_EQ(test::read_outputs(rtl, kNeurons, kMuscles), want) << label(f) << "step " << step;
+      const auto want = hls::read_outputs(golden, kNeurons, kMuscles);
+      ASSERT_EQ(hls::read_outputs(rtl, kNeurons, kMuscles), want) << label(f) << "step " << step;
       for (int n = 0; n < kNeurons; ++n)
         EXPECT_EQ(v_of(f, want, n), word(Rail::lo, f.v_width())) << label(f) << "neuron " << n << " step " << step;
       for (int m = 0; m < kMuscles; ++m) EXPECT_GE(theta_of(f, want, m), 0) << label(f) << "muscle " << m;

@@ -16,12 +16,17 @@
 #include <memory>
 #include <string>
 
-#include "bridge/backends.hpp"
+#include "engine/factory.hpp"
 #include "bridge/closed_loop.hpp"
 #include "physics/forces.hpp"
 #include "physics/params.hpp"
 
 namespace lockworm::neural {
+
+using namespace lockworm::engine;
+using namespace lockworm::bridge;
+using namespace lockworm::stimuli;
+
 namespace {
 
 constexpr double kPenetrationTolerance = 1e-6;  // m, as in test_stability.cpp

@@ -1,0 +1,136 @@
+// The circuits a scene can run on a neural backend, with what the bridge
+// needs to know about them besides the network: which neurons sense body
+// stretch (and where), which sense touch, and which carry the command drive.
+//  - motor-circuit: written by the project from published descriptions.
+//    Units along the body (Boyle, Berri & Cohen 2012, Front. Comput.
+//    Neurosci. 6:10), each with a dorsal and a ventral B-type (forward) and
+//    A-type (backward) bistable motor neuron that excites its side's muscles
+//    and, through a D-type GABAergic neuron, relaxes the opposite side. AVB
+//    brings the B-type neurons, AVA the A-type, into their bistable band
+//    through gap junctions. The rhythm comes from a half-centre oscillator
+//    (OSCD/OSCV, each tiring through a slow neuron SLOWD/SLOWV) that drives
+//    the head unit's B-type and the tail unit's A-type neurons, standing in
+//    for the head's rhythm generators (Fouad et al. 2018, eLife 7:e29913).
+//    Each other unit copies the bend just ahead of it in the direction of
+//    travel: a B-type neuron is excited by the opposite side's stretch over a
+//    field anterior to its unit, i.e. by a bend towards its own side there
+//    (anterior-to-posterior proprioceptive coupling, Wen et al. 2012, Neuron
+//    76:750); an A-type neuron likewise over a field posterior to its unit.
+//    Gentle touch: ALM/AVM (anterior) excite AVA and inhibit AVB, PLM
+//    (posterior) the reverse (Chalfie et al. 1985's touch circuit, without
+//    its AVD/PVC relays), so a touch to the head reverses a forward crawl.
+//    PVM senses the posterior too but barely drives the response (Chalfie &
+//    Sulston 1981), so a tap, felt by all of them, reverses the worm as in
+//    Rankin's tap assays. Harsh touch: FLP (head) towards AVA, PVD
+//    (posterior) towards AVB (Way & Chalfie 1989; Chatzigeorgiou & Schafer
+//    2011). Chemosensation, one synapse from sensor to command where the
+//    worm has two or three: ASEL (ON) towards AVB as through AIY, ASER (OFF)
+//    towards AVA as through AIB, the pirouette strategy of Pierce-Shimomura
+//    et al. 1999 and the ON/OFF pair of Suzuki et al. 2008; ASH (repellent)
+//    towards AVA (Hilliard et al. 2005). Temperature: AFD towards AVA when
+//    the nose moves away from the preferred temperature (warming above it,
+//    cooling below it: Mori & Ohshima 1995's thermotaxis, with AFD's
+//    adapting response to temperature change, Clark et al. 2006).
+//    A BBC-style loop, where each unit senses its own side's stretch
+//    posterior to it, chatters at ~25 Hz on this body, which answers a
+//    muscle command within ~10 ms; it needs the slow, drag-dominated body
+//    of their model to oscillate at worm frequencies.
+//  - connectome: the full somatic nervous system (bridge/connectome.hpp),
+//    its DB/VB/DA/VA neurons bistable and proprioceptive by the same rule,
+//    the senses on the table's own neurons (ALM/AVM, PLM/PVM, FLP, PVD,
+//    ASEL, ASER, ASH, AFD; AWA with ASEL, AWC with ASER). It has no
+//    oscillator added: whatever rhythm it shows is its own.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "neural/network.hpp"
+
+namespace lockworm::neural {
+
+struct Proprioceptor {
+  int neuron = 0;
+  bool ventral = false;   // senses the ventral (else dorsal) muscles' stretch
+  double from = 0.0;      // receptive field along the body, 0 = head, 1 = tail
+  double to = 0.0;
+};
+
+// What a sensory neuron responds to. The encoder turns each into drive
+// (bridge/closed_loop.hpp, docs/bridge.md).
+enum class Sense {
+  gentle_touch_anterior,   // ALM, AVM: gentle touch (and tap) on the anterior half
+  gentle_touch_posterior,  // PLM, PVM: on the posterior half
+  harsh_touch_anterior,    // FLP: harsh touch to the head and anterior body
+  harsh_touch_posterior,   // PVD: harsh touch to the posterior body
+  attractant_rise,         // ASEL (ON cell): attractant at the nose rising above its adapted level
+  attractant_fall,         // ASER (OFF cell): falling below it
+  repellent,               // ASH: repellent at the nose
+  warmth,                  // AFD: the nose warming while above the preferred temperature (or cooling below it)
+};
+inline constexpr int kSenseCount = 8;
+const char* to_string(Sense sense);
+
+// How strongly each sense drives its neurons (the scene's driver.senses),
+// with the defaults in one place for the scene and the sensory encoder.
+struct SenseGains {
+  double touch_mV_per_uN = 20.0;        // gentle touch and tap
+  double harsh_touch_mV_per_uN = 1.0;   // harsh touch is ~100 uN (a wire pick), gentle ~1 uN (a hair)
+  double attractant_mV_per_mM = 200.0;  // on the change from the adapted level
+  double repellent_mV_per_mM = 100.0;
+  double warmth_mV_per_K = 200.0;       // on the change from the adapted temperature
+  // ASE's and AFD's adapted levels follow the concentration and the
+  // temperature with this lag, so they signal the change over about tau.
+  double adaptation_tau_s = 1.0;
+};
+
+struct SensoryNeuron {
+  int neuron = 0;
+  Sense sense = Sense::gentle_touch_anterior;
+};
+
+struct Circuit {
+  std::string name;
+  Network network;
+  std::vector<Proprioceptor> proprioceptors;
+  std::vector<SensoryNeuron> sensors;
+  std::vector<int> forward_command;   // AVB
+  std::vector<int> backward_command;  // AVA
+};
+
+struct MotorCircuitOptions {
+  int units = 12;                   // BBC 2012 use 12 units
+  double field_body_lengths = 0.1;  // length of each receptive field
+  // Time constant of the oscillator's slow neurons: it sets the rhythm
+  // (2.5 s gives about 0.55 Hz, the crawling frequency range of the worm).
+  double oscillator_tau_s = 2.5;
+  // Low-pass of muscle activation: how long a bend takes to build, and so
+  // the delay from unit to unit that sets the wavelength.
+  double muscle_tau_s = 0.2;
+};
+Circuit motor_circuit(const MotorCircuitOptions& options = {});
+
+Circuit connectome_circuit(const std::filesystem::path& dir);
+
+// Laser ablation: removes the named neurons, each given by its name or its
+// class (the name without a trailing side/number: "AVB" for AVBL and AVBR,
+// "DB" for DB01..DB07 or DB_u1..DB_u12), with every synapse, gap junction,
+// neuromuscular junction, sensor and command role they had. Returns the
+// removed neurons' names; throws NetworkError naming the first entry that
+// matches no neuron.
+std::vector<std::string> ablate(Circuit& circuit, const std::vector<std::string>& names);
+
+// A scene's change to the neurons a name or class (as for ablate) selects:
+// each field that is set replaces the circuit's value.
+struct NeuronOverride {
+  std::string neurons;  // a name or a class
+  std::optional<NeuronModel> model;
+  std::optional<double> capacitance_pF, leak_nS, rest_mV, on_mV, off_mV;
+};
+// Applies the overrides in order (a later one wins where both select a
+// neuron). Throws NetworkError naming an entry that selects no neuron.
+void override_neurons(Circuit& circuit, const std::vector<NeuronOverride>& overrides);
+
+}  // namespace lockworm::neural

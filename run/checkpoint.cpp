@@ -1,0 +1,172 @@
+#include "run/checkpoint.hpp"
+
+#include <fstream>
+#include <iterator>
+#include <system_error>
+
+namespace lockworm::run {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kFormat = "lockworm-checkpoint";
+constexpr int kVersion = 2;  // 2: the energy guard's scale in the body state
+
+nlohmann::json vec(const physics::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+physics::VecX vec_from(const nlohmann::json& j) {
+  const auto values = j.get<std::vector<double>>();
+  return Eigen::Map<const physics::VecX>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+}  // namespace
+
+fs::path checkpoint_path(const fs::path& out_dir) {
+  fs::path dir = out_dir;
+  if (!dir.has_filename()) dir = dir.parent_path();  // "out/" names the folder out
+  return dir.string() + ".checkpoint";
+}
+
+nlohmann::json to_json(const physics::State& s) {
+  return {{"x", vec(s.x)},
+          {"v", vec(s.v)},
+          {"theta", vec(s.theta)},
+          {"time", s.time},
+          {"step", s.step},
+          {"contact_nodes", s.contact_nodes},
+          {"contact_surfaces", s.contact_surfaces},
+          {"contact_impulse", vec(s.contact_impulse)},
+          {"free_motion_guess", vec(s.free_motion_guess)},
+          {"energy_scale", s.energy_scale},
+          {"linear_iterations", s.linear_iterations},
+          {"contact_sweeps", s.contact_sweeps},
+          {"contact_converged", s.contact_converged}};
+}
+
+physics::State state_from_json(const nlohmann::json& j, int node_count, const std::string& what) {
+  physics::State s;
+  s.x = vec_from(j.at("x"));
+  s.v = vec_from(j.at("v"));
+  s.theta = vec_from(j.at("theta"));
+  s.time = j.at("time").get<double>();
+  s.step = j.at("step").get<std::int64_t>();
+  s.contact_nodes = j.at("contact_nodes").get<std::vector<int>>();
+  s.contact_surfaces = j.at("contact_surfaces").get<std::vector<int>>();
+  s.contact_impulse = vec_from(j.at("contact_impulse"));
+  s.free_motion_guess = vec_from(j.at("free_motion_guess"));
+  s.energy_scale = j.at("energy_scale").get<double>();
+  s.linear_iterations = j.at("linear_iterations").get<int>();
+  s.contact_sweeps = j.at("contact_sweeps").get<int>();
+  s.contact_converged = j.at("contact_converged").get<bool>();
+  const Eigen::Index dofs = 3 * static_cast<Eigen::Index>(node_count);
+  if (s.x.size() != dofs || s.v.size() != dofs)
+    throw CheckpointError(what + ": the body has " + std::to_string(s.x.size() / 3) + " nodes; the scene's has " +
+                          std::to_string(node_count));
+  if (s.contact_impulse.size() != 3 * static_cast<Eigen::Index>(s.contact_nodes.size()) ||
+      s.contact_surfaces.size() != s.contact_nodes.size())
+    throw CheckpointError(what + ": contact impulses or surfaces do not match the contact nodes");
+  for (int n : s.contact_nodes)
+    if (n < 0 || n >= node_count) throw CheckpointError(what + ": contact node " + std::to_string(n) + " out of range");
+  return s;
+}
+
+nlohmann::json to_json(const bridge::LoopSnapshot& l) {
+  nlohmann::json impulses = nlohmann::json::array();
+  for (const auto& [neuron, mV] : l.impulses) impulses.push_back({neuron, mV});
+  return {{"applied", vec(l.applied)},
+          {"next", vec(l.next)},
+          {"steps", l.steps},
+          {"mechanical",
+           {l.mechanical.gentle_anterior_uN, l.mechanical.gentle_posterior_uN, l.mechanical.harsh_anterior_uN,
+            l.mechanical.harsh_posterior_uN}},
+          {"attractant_adapted_mM", l.attractant_adapted_mM},
+          {"temperature_adapted_C", l.temperature_adapted_C},
+          {"adapted", l.adapted},
+          {"impulses", impulses}};
+}
+
+bridge::LoopSnapshot loop_from_json(const nlohmann::json& j) {
+  bridge::LoopSnapshot l;
+  l.applied = vec_from(j.at("applied"));
+  l.next = vec_from(j.at("next"));
+  l.steps = j.at("steps").get<std::int64_t>();
+  const nlohmann::json& m = j.at("mechanical");
+  l.mechanical = {m.at(0).get<double>(), m.at(1).get<double>(), m.at(2).get<double>(), m.at(3).get<double>()};
+  l.attractant_adapted_mM = j.at("attractant_adapted_mM").get<double>();
+  l.temperature_adapted_C = j.at("temperature_adapted_C").get<double>();
+  l.adapted = j.at("adapted").get<bool>();
+  for (const nlohmann::json& p : j.at("impulses")) l.impulses.emplace_back(p.at(0).get<int>(), p.at(1).get<double>());
+  return l;
+}
+
+nlohmann::json to_json(const engine::EngineSnapshot& e) {
+  return {{"backend", e.backend}, {"reals", e.reals}, {"integers", e.integers}};
+}
+
+engine::EngineSnapshot engine_from_json(const nlohmann::json& j) {
+  return {j.at("backend").get<std::string>(), j.at("reals").get<std::vector<double>>(),
+          j.at("integers").get<std::vector<std::int64_t>>()};
+}
+
+nlohmann::json to_json(const std::vector<analysis::MidlineFrame>& frames) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const analysis::MidlineFrame& f : frames) {
+    std::vector<double> flat;
+    flat.reserve(2 * f.points.size());
+    for (const Eigen::Vector2d& p : f.points) {
+      flat.push_back(p.x());
+      flat.push_back(p.y());
+    }
+    out.push_back({{"time", f.time}, {"xy", flat}});
+  }
+  return out;
+}
+
+std::vector<analysis::MidlineFrame> frames_from_json(const nlohmann::json& j) {
+  std::vector<analysis::MidlineFrame> frames;
+  for (const nlohmann::json& f : j) {
+    analysis::MidlineFrame frame;
+    frame.time = f.at("time").get<double>();
+    const auto flat = f.at("xy").get<std::vector<double>>();
+    for (std::size_t i = 0; i + 1 < flat.size(); i += 2) frame.points.emplace_back(flat[i], flat[i + 1]);
+    frames.push_back(std::move(frame));
+  }
+  return frames;
+}
+
+void write_checkpoint_file(const fs::path& file, const nlohmann::json& checkpoint) {
+  nlohmann::json doc = checkpoint;
+  doc["format"] = kFormat;
+  doc["version"] = kVersion;
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(doc);
+  const fs::path partial = file.string() + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(partial, ignored);
+      throw std::runtime_error(partial.string() + ": writing the checkpoint failed");
+    }
+  }
+  // rename() replaces the previous checkpoint in one step: a reader, or a
+  // run killed at any moment, sees either the old file or the new one.
+  fs::rename(partial, file);
+}
+
+nlohmann::json read_checkpoint_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CheckpointError(file.string() + ": cannot open the checkpoint");
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  nlohmann::json doc = nlohmann::json::from_cbor(bytes, true, false);
+  if (doc.is_discarded() || !doc.is_object() || doc.value("format", "") != kFormat)
+    throw CheckpointError(file.string() + ": not a lockworm checkpoint (written by lockworm run --checkpoint-every)");
+  if (doc.value("version", 0) != kVersion)
+    throw CheckpointError(file.string() + ": checkpoint version " + std::to_string(doc.value("version", 0)) +
+                          " is not supported; this lockworm reads version " + std::to_string(kVersion));
+  return doc;
+}
+
+}  // namespace lockworm::run

@@ -1,0 +1,577 @@
+#include "run/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <system_error>
+
+#include "engine/factory.hpp"
+#include "run/checkpoint.hpp"
+#include "bridge/closed_loop.hpp"
+#include "scene/scene_model.hpp"
+#include "run/wcon.hpp"
+#include "analysis/responses.hpp"
+#include "physics/integrator.hpp"
+#include "physics/model.hpp"
+#include "physics/sine_driver.hpp"
+
+namespace lockworm::run {
+
+using scene::NeuralDriver;
+using scene::Scene;
+using scene::SceneError;
+using stimuli::TouchStimulus;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Removes the temporary folder unless the run got to the end.
+class StagingDir {
+ public:
+  explicit StagingDir(const fs::path& target) : target_(target) {
+    const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    fs::create_directories(parent);
+    path_ = parent / (target.filename().string() + ".partial");
+    fs::remove_all(path_);
+    fs::create_directory(path_);
+  }
+  ~StagingDir() {
+    std::error_code ignored;
+    if (!committed_) fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+  void commit() {
+    if (fs::exists(target_)) fs::remove_all(target_);
+    fs::rename(path_, target_);
+    committed_ = true;
+  }
+
+ private:
+  fs::path target_;
+  fs::path path_;
+  bool committed_ = false;
+};
+
+void check_output_dir(const fs::path& dir) {
+  if (!fs::exists(dir)) return;
+  if (!fs::is_directory(dir)) throw SceneError(dir.string() + ": --out exists and is not a folder");
+  if (fs::is_empty(dir) || fs::exists(dir / "summary.json")) return;
+  throw SceneError(dir.string() + ": --out is a non-empty folder that is not a lockworm output; refusing to replace it");
+}
+
+analysis::MidlineFrame midline(const physics::Model& model, const physics::State& s) {
+  analysis::MidlineFrame f;
+  f.time = s.time;
+  for (const physics::Vec3& c : physics::ring_centres(model, s.x)) f.points.emplace_back(c.x(), c.y());
+  return f;
+}
+
+void write_trajectory_header(std::ostream& out, int nodes) {
+  out << "time_s";
+  for (int i = 0; i < nodes; ++i) out << ",n" << i << "_x_m,n" << i << "_y_m,n" << i << "_z_m";
+  out << '\n';
+}
+
+void write_trajectory_row(std::ostream& out, const physics::State& s) {
+  out << s.time;
+  for (Eigen::Index i = 0; i < s.x.size(); ++i) out << ',' << s.x[i];
+  out << '\n';
+}
+
+// The neural side of a run: the circuit on its backend, the encoder and the
+// closed loop, and the neuron and muscle traces.
+struct NeuralRig {
+  neural::Circuit circuit;
+  std::unique_ptr<engine::NeuralBackend> backend;
+  engine::RtlHostPort* rtl = nullptr;  // when the backend is the RTL
+  std::unique_ptr<bridge::SensoryEncoder> encoder;
+  std::unique_ptr<bridge::ClosedLoop> loop;
+  std::ostringstream neurons;
+  std::ostringstream muscles;
+};
+
+std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& options, const physics::Model& model,
+                                    physics::State& state, physics::Stepper& stepper, const std::string& backend) {
+  const NeuralDriver& nd = scene.neural;
+  auto rig = std::make_unique<NeuralRig>();
+  rig->circuit = scene_circuit(scene);  // only the senses a stimulus drives
+  if (nd.fault_hang_at_step > 0 && backend == "float")
+    throw SceneError(scene.source + ": driver.fault_hang_at_step: needs the rtl or hls backend (float has no engine)");
+  if (!options.trace_fst.empty() && backend != "rtl")
+    throw SceneError("--trace: needs the rtl backend (this run uses " + backend + ")");
+  engine::RtlOptions ro;
+  ro.trace_fst = options.trace_fst;
+  ro.tracing = false;  // configuration is not part of the window
+  rig->backend = nd.engine_formats
+                     ? engine::make_backend(backend, rig->circuit.network, nd.neural_dt, *nd.engine_formats, ro)
+                     : engine::make_backend(backend, rig->circuit.network, nd.neural_dt, ro);
+  rig->rtl = engine::rtl_port(*rig->backend);
+  bridge::SensoryParams sp;
+  sp.stretch_gain_mV = nd.stretch_gain_mV;
+  sp.command_mV = nd.command_mV;
+  sp.command = nd.command;
+  sp.senses = nd.senses;
+  rig->encoder = std::make_unique<bridge::SensoryEncoder>(model, rig->circuit, sp);
+  bridge::LoopSettings ls;
+  ls.physics_steps_per_neural_step = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));
+  ls.muscle_gain = nd.muscle_gain;
+  ls.noise_mV = scene.noise_mV;
+  ls.seed = static_cast<std::uint64_t>(scene.run.seed);
+  const stimuli::Environment& env = scene.environment;
+  const bool senses_plate = !env.sources.empty() || env.thermal.has_value();
+  rig->loop = std::make_unique<bridge::ClosedLoop>(model, state, stepper, *rig->backend, *rig->encoder, ls,
+                                                   senses_plate ? &env : nullptr);
+
+  rig->neurons << std::setprecision(9) << "time_s";
+  for (const neural::Neuron& n : rig->circuit.network.neurons) rig->neurons << ',' << n.name << "_mV";
+  rig->neurons << '\n';
+  rig->muscles << std::setprecision(9) << "time_s";
+  for (const std::string& m : anatomy::muscle_names()) rig->muscles << ',' << m;
+  rig->muscles << '\n';
+  return rig;
+}
+
+void write_neural_row(NeuralRig& rig, double t) {
+  rig.neurons << t;
+  for (int i = 0; i < rig.backend->neuron_count(); ++i) rig.neurons << ',' << rig.backend->potential_mV(i);
+  rig.neurons << '\n';
+  rig.muscles << t;
+  for (int m = 0; m < anatomy::kMuscleCount; ++m) rig.muscles << ',' << rig.backend->theta(m);
+  rig.muscles << '\n';
+}
+
+void write_file(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+}
+
+// One run of a scene, tick by tick. A tick is one neural step with its
+// physics steps, or one physics step without an engine. Everything a tick
+// depends on is a member, so that checkpoint() and restore() capture it
+// whole. The text outputs are kept in memory until the end: a run that
+// stops early, however it stops, leaves no half-written file.
+class SceneRun {
+ public:
+  SceneRun(const Scene& scene, const std::string& backend, const RunOptions& options)
+      : scene_(scene),
+        options_(options),
+        backend_(backend),
+        model_(physics::Model::worm(scene.physics)),
+        state_(model_.initial_state(scene.pose)),
+        stepper_(model_),
+        heading_(std::cos(scene.pose.heading), std::sin(scene.pose.heading)) {
+    const NeuralDriver& nd = scene.neural;
+    trajectory_ << std::setprecision(9);
+    write_trajectory_header(trajectory_, model_.node_count());
+    write_trajectory_row(trajectory_, state_);
+    frames_.push_back(midline(model_, state_));
+    if (nd.enabled) rig_ = make_rig(scene, options, model_, state_, stepper_, backend);
+    per_tick_ = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
+    ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
+    summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
+    if (has_stimuli()) stimuli_ << std::setprecision(9) << "time_s,stimulus,kind,event,position,force_uN,x_mm,y_mm\n";
+    active_.assign(scene.touches.size(), 0);
+  }
+
+  std::int64_t tick() const { return tick_; }
+  std::int64_t ticks() const { return ticks_; }
+  double tick_seconds() const { return per_tick_ * scene_.physics.dt; }
+
+  void advance() {
+    const NeuralDriver& nd = scene_.neural;
+    if (rig_) {
+      const double t = state_.time;
+      if (tick_ == 0) log_fields();
+      // What the touch sensors feel at this step's sample. Every onset and
+      // end is logged, even of a touch that leaves the sum unchanged (a
+      // 0 uN control).
+      const stimuli::Mechanical now = stimuli::touch_at(scene_.touches, t);
+      for (std::size_t i = 0; i < scene_.touches.size(); ++i) {
+        const TouchStimulus& s = scene_.touches[i];
+        const bool on = t >= s.time && t < s.time + s.duration;
+        if (on == (active_[i] != 0)) continue;
+        active_[i] = on;
+        stimuli_ << t << ',' << i << ',' << stimuli::to_string(s.kind) << ',' << (on ? "on," : "off,");
+        if (s.kind != TouchStimulus::Kind::tap) stimuli_ << s.position;
+        stimuli_ << ',' << s.force_uN << ",,\n";
+      }
+      if (!(now == touch_)) {
+        touch_ = now;
+        rig_->loop->set_mechanical(touch_);
+      }
+      if (rig_->rtl && !options_.trace_fst.empty())
+        rig_->rtl->set_tracing(t >= options_.trace_from && t <= options_.trace_to);
+      if (nd.fault_hang_at_step == tick_ + 1)
+        static_cast<engine::FixedPointBackend&>(*rig_->backend).port().arm_hang_fault();
+      try {
+        rig_->loop->advance();
+      } catch (const hls::EngineHangError& e) {
+        throw std::runtime_error(scene_.source + ": neural step " + std::to_string(tick_ + 1) + " at t = " +
+                                 std::to_string(t) + " s: " + e.what());
+      } catch (const engine::NeuralDivergenceError& e) {
+        throw std::runtime_error(scene_.source + ": neural step " + std::to_string(tick_ + 1) + " at t = " +
+                                 std::to_string(t) + " s: " + e.what());
+      }
+      const std::uint32_t cycles = rig_->backend->last_step_cycles();
+      summary_.cycles_per_step = std::max(summary_.cycles_per_step, cycles);
+      summary_.engine_cycles += cycles;
+      if (backend_ != "float") {
+        const double slack = 1e9 * nd.neural_dt - 1e9 * cycles / nd.fpga_clock_hz;
+        summary_.deadline_slack_ns = std::min(summary_.deadline_slack_ns, slack);
+        if (slack < 0.0) {
+          const std::string what = "neural step " + std::to_string(tick_ + 1) + " needs " + std::to_string(cycles) +
+                                   " cycles = " + std::to_string(1e9 * cycles / nd.fpga_clock_hz) +
+                                   " ns at the FPGA clock, more than the neural dt of " +
+                                   std::to_string(1e9 * nd.neural_dt) + " ns";
+          if (nd.require_realtime_hardware)
+            throw std::runtime_error(scene_.source + ": driver.require_realtime_hardware: " + what);
+          if (!warned_deadline_ && options_.on_warning) options_.on_warning(what + " (real-time hardware would miss it)");
+          warned_deadline_ = true;
+        }
+      }
+      write_neural_row(*rig_, t);
+    } else {
+      state_.theta = physics::sine_theta(scene_.driver, state_.time);
+      stepper_.step(state_);
+    }
+    summary_.max_contacts = std::max(summary_.max_contacts, static_cast<int>(state_.contact_nodes.size()));
+    summary_.max_contact_sweeps = std::max(summary_.max_contact_sweeps, state_.contact_sweeps);
+    if (!state_.contact_converged) ++summary_.unconverged_contact_steps;
+    linear_iterations_ += state_.linear_iterations;
+    ++tick_;
+    const std::int64_t done = tick_ * per_tick_;
+    if (done % scene_.run.trajectory_every == 0 || tick_ == ticks_) {
+      write_trajectory_row(trajectory_, state_);
+      frames_.push_back(midline(model_, state_));
+      if (options_.on_frame) options_.on_frame(state_.time);
+    }
+  }
+
+  nlohmann::json checkpoint() const {
+    nlohmann::json j;
+    j["scene_source"] = scene_.source;
+    j["scene"] = scene_.resolved;
+    j["backend"] = backend_;
+    j["tick"] = tick_;
+    j["ticks"] = ticks_;
+    j["state"] = to_json(state_);
+    j["frames"] = to_json(frames_);
+    j["run"] = {{"max_contacts", summary_.max_contacts},
+                {"max_contact_sweeps", summary_.max_contact_sweeps},
+                {"unconverged_contact_steps", summary_.unconverged_contact_steps},
+                {"cycles_per_step", summary_.cycles_per_step},
+                {"engine_cycles", summary_.engine_cycles},
+                {"deadline_slack_ns", summary_.deadline_slack_ns},
+                {"warned_deadline", warned_deadline_},
+                {"linear_iterations", linear_iterations_},
+                {"touch",
+                 {touch_.gentle_anterior_uN, touch_.gentle_posterior_uN, touch_.harsh_anterior_uN,
+                  touch_.harsh_posterior_uN}},
+                {"active", active_}};
+    j["outputs"] = {{"trajectory", trajectory_.str()}, {"stimuli", stimuli_.str()}};
+    if (rig_) {
+      j["loop"] = to_json(rig_->loop->snapshot());
+      j["engine"] = to_json(rig_->backend->snapshot());
+      j["outputs"]["neurons"] = rig_->neurons.str();
+      j["outputs"]["muscles"] = rig_->muscles.str();
+    }
+    return j;
+  }
+
+  // `what` names the checkpoint file in errors.
+  void restore(const nlohmann::json& j, const std::string& what) {
+    if (j.at("ticks").get<std::int64_t>() != ticks_ || j.at("backend").get<std::string>() != backend_)
+      throw CheckpointError(what + ": does not fit its own scene (ticks or backend differ)");
+    tick_ = j.at("tick").get<std::int64_t>();
+    if (tick_ < 0 || tick_ > ticks_) throw CheckpointError(what + ": tick " + std::to_string(tick_) + " out of range");
+    state_ = state_from_json(j.at("state"), model_.node_count(), what);
+    frames_ = frames_from_json(j.at("frames"));
+    const nlohmann::json& r = j.at("run");
+    summary_.max_contacts = r.at("max_contacts").get<int>();
+    summary_.max_contact_sweeps = r.at("max_contact_sweeps").get<int>();
+    summary_.unconverged_contact_steps = r.at("unconverged_contact_steps").get<std::int64_t>();
+    summary_.cycles_per_step = r.at("cycles_per_step").get<std::uint32_t>();
+    summary_.engine_cycles = r.at("engine_cycles").get<std::uint64_t>();
+    summary_.deadline_slack_ns = r.at("deadline_slack_ns").get<double>();
+    warned_deadline_ = r.at("warned_deadline").get<bool>();
+    linear_iterations_ = r.at("linear_iterations").get<double>();
+    const nlohmann::json& touch = r.at("touch");
+    touch_ = {touch.at(0).get<double>(), touch.at(1).get<double>(), touch.at(2).get<double>(),
+              touch.at(3).get<double>()};
+    active_ = r.at("active").get<std::vector<char>>();
+    if (active_.size() != scene_.touches.size()) throw CheckpointError(what + ": stimulus count differs from its scene");
+    const nlohmann::json& out = j.at("outputs");
+    replace_text(trajectory_, out.at("trajectory").get<std::string>());
+    replace_text(stimuli_, out.at("stimuli").get<std::string>());
+    if (rig_) {
+      rig_->loop->restore(loop_from_json(j.at("loop")));
+      rig_->backend->restore(engine_from_json(j.at("engine")));
+      replace_text(rig_->neurons, out.at("neurons").get<std::string>());
+      replace_text(rig_->muscles, out.at("muscles").get<std::string>());
+    }
+  }
+
+  // Writes every output into `dir`.
+  RunSummary finish(const fs::path& dir) {
+    const NeuralDriver& nd = scene_.neural;
+    write_file(dir / "trajectory.csv", trajectory_.str());
+    if (has_stimuli()) write_file(dir / "stimuli.csv", stimuli_.str());
+    RunSummary summary = summary_;
+    if (rig_) {
+      write_file(dir / "neurons.csv", rig_->neurons.str());
+      write_file(dir / "muscles.csv", rig_->muscles.str());
+      summary.backend = backend_;
+      summary.circuit = rig_->circuit.name;
+      summary.neural_steps = ticks_;
+      summary.saturations = rig_->backend->saturations();
+    }
+    summary.steps = ticks_ * per_tick_;
+    summary.sim_seconds = state_.time;
+    summary.mean_linear_iterations =
+        summary.steps > 0 ? linear_iterations_ / static_cast<double>(summary.steps) : 0.0;
+    summary.gait = analysis::measure_gait(frames_, heading_);
+    summary.body_length_m = scene_.physics.body.length;
+    // Only what the simulation determines: the same scene gives the same bytes.
+    // Wall-clock figures go to the terminal (lockworm run prints them).
+    nlohmann::json j;
+    j["scene"] = scene_.source;
+    j["sim_seconds"] = summary.sim_seconds;
+    j["steps"] = summary.steps;
+    j["distance_mm"] = 1e3 * summary.gait.distance_m;
+    j["speed_mm_per_s"] = 1e3 * summary.gait.speed_m_per_s;
+    // Net centroid displacement in any direction: a worm that turns (or swims
+    // off its initial heading) still shows how far it got.
+    j["displacement_mm"] =
+        1e3 * (analysis::wire_centroid(frames_.back().points) - analysis::wire_centroid(frames_.front().points)).norm();
+    j["frequency_hz"] = summary.gait.frequency_hz;
+    j["wavelength_body_lengths"] = summary.gait.wavelength_body_lengths;
+    j["wave_direction"] = summary.gait.wave_direction;
+    j["integrator"] = physics::to_string(scene_.physics.integrator);
+    j["nodes"] = model_.node_count();
+    j["max_contacts"] = summary.max_contacts;
+    j["max_contact_sweeps"] = summary.max_contact_sweeps;
+    j["unconverged_contact_steps"] = summary.unconverged_contact_steps;
+    j["mean_linear_iterations"] = summary.mean_linear_iterations;
+    j["trajectory"] = {{"file", "trajectory.csv"}, {"every_steps", scene_.run.trajectory_every},
+                       {"columns", "time_s then x, y, z (m) of every node"}};
+    if (rig_) {
+      j["backend"] = summary.backend;
+      j["circuit"] = summary.circuit;
+      j["neural_steps"] = summary.neural_steps;
+      j["neural_dt_s"] = nd.neural_dt;
+      j["rtl_cycles_per_step"] = summary.cycles_per_step;
+      j["fpga_clock_mhz"] = 1e-6 * nd.fpga_clock_hz;
+      j["deadline_slack_ns"] =
+          backend_ == "float" ? nlohmann::json(nullptr) : nlohmann::json(summary.deadline_slack_ns);
+      j["saturations"] = summary.saturations;
+      j["neuron_count"] = rig_->circuit.network.neurons.size();
+      j["ablated"] = nd.ablate;
+      j["neurons"] = {{"file", "neurons.csv"},
+                      {"columns", "time_s (the step's sample time) then V (mV) of every neuron"}};
+      j["muscles"] = {{"file", "muscles.csv"},
+                      {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "
+                                  "muscle_gain x theta one neural step later"}};
+    }
+    if (has_stimuli()) j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses()}};
+    write_wcon(dir / "trajectory.wcon", frames_, scene_.source);
+    j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
+    write_file(dir / "summary.json", j.dump(2) + '\n');
+    write_file(dir / "scene.resolved.json", scene_.resolved.dump(2) + '\n');
+    if (!options_.trace_fst.empty()) rig_.reset();  // closes the waveform
+    return summary;
+  }
+
+ private:
+  bool has_stimuli() const {
+    return !scene_.touches.empty() || !scene_.environment.sources.empty() || scene_.environment.thermal.has_value();
+  }
+
+  // The plate's fields are there from the start: one "on" row each.
+  void log_fields() {
+    const stimuli::Environment& env = scene_.environment;
+    std::size_t index = scene_.touches.size();
+    for (const stimuli::ChemicalSource& c : env.sources)
+      stimuli_ << state_.time << ',' << index++ << ',' << (c.repellent ? "repellent" : "attractant") << ",on,,,"
+               << 1e3 * c.at.x() << ',' << 1e3 * c.at.y() << '\n';
+    if (env.thermal)
+      stimuli_ << state_.time << ',' << index << ",temperature,on,,," << 1e3 * env.thermal->at.x() << ','
+               << 1e3 * env.thermal->at.y() << '\n';
+  }
+
+  // What each stimulus did, measured on the recorded midlines (the nose is
+  // the head's ring centre, the first midline point).
+  nlohmann::json responses() const {
+    nlohmann::json out = nlohmann::json::array();
+    for (const TouchStimulus& s : scene_.touches) {
+      const auto latency = analysis::reversal_latency(frames_, s.time);
+      nlohmann::json r = {{"type", stimuli::to_string(s.kind)},
+                          {"time_s", s.time},
+                          {"force_uN", s.force_uN},
+                          {"reversal_latency_s", latency ? nlohmann::json(*latency) : nlohmann::json(nullptr)},
+                          // Along the body axis, forward positive, over the
+                          // stimulus and the same time just before it.
+                          {"speed_before_mm_per_s", 1e3 * analysis::axial_speed(frames_, s.time - s.duration, s.time)},
+                          {"speed_during_mm_per_s", 1e3 * analysis::axial_speed(frames_, s.time, s.time + s.duration)}};
+      if (s.kind != TouchStimulus::Kind::tap) r["position"] = s.position;
+      out.push_back(r);
+    }
+    const Eigen::Vector2d first = frames_.front().points.front(), last = frames_.back().points.front();
+    for (const stimuli::ChemicalSource& c : scene_.environment.sources) {
+      double closest = 1e300;
+      for (const analysis::MidlineFrame& f : frames_) closest = std::min(closest, (f.points.front() - c.at).norm());
+      const double d0 = (first - c.at).norm(), d1 = (last - c.at).norm();
+      out.push_back({{"type", "chemical"},
+                     {"kind", c.repellent ? "repellent" : "attractant"},
+                     {"initial_distance_mm", 1e3 * d0},
+                     {"final_distance_mm", 1e3 * d1},
+                     {"closest_distance_mm", 1e3 * closest},
+                     {"approach_mm", 1e3 * (d0 - d1)},
+                     {"initial_mM", c.concentration_mM(first)},
+                     {"final_mM", c.concentration_mM(last)}});
+    }
+    if (const auto& t = scene_.environment.thermal) {
+      const double t0 = t->temperature_C(first), t1 = t->temperature_C(last);
+      out.push_back({{"type", "temperature"},
+                     {"preferred_C", t->preferred_C},
+                     {"initial_C", t0},
+                     {"final_C", t1},
+                     {"approach_K", std::abs(t0 - t->preferred_C) - std::abs(t1 - t->preferred_C)}});
+    }
+    return out;
+  }
+
+  static void replace_text(std::ostringstream& out, const std::string& text) {
+    out.str("");
+    out << text;
+  }
+
+  const Scene& scene_;
+  RunOptions options_;
+  std::string backend_;
+  physics::Model model_;
+  physics::State state_;
+  physics::Stepper stepper_;
+  Eigen::Vector2d heading_;
+  std::unique_ptr<NeuralRig> rig_;
+  int per_tick_ = 1;
+  std::int64_t ticks_ = 0;
+  std::int64_t tick_ = 0;
+  std::ostringstream trajectory_;
+  std::ostringstream stimuli_;
+  std::vector<analysis::MidlineFrame> frames_;
+  RunSummary summary_;  // the running maxima and sums; the rest is filled in by finish()
+  bool warned_deadline_ = false;
+  double linear_iterations_ = 0.0;
+  stimuli::Mechanical touch_;
+  std::vector<char> active_;  // each timed stimulus on at the last sample
+};
+
+std::string run_backend(const Scene& scene, const RunOptions& options) {
+  const NeuralDriver& nd = scene.neural;
+  if (!nd.enabled && !options.backend.empty())
+    throw SceneError("--backend: " + scene.source + " has no neural engine (driver.type is sine)");
+  if (!nd.enabled && !options.trace_fst.empty())
+    throw SceneError("--trace: " + scene.source + " has no neural engine (driver.type is sine)");
+  if (!options.trace_fst.empty() && options.checkpoint_every > 0.0)
+    throw SceneError("--trace: cannot be combined with --checkpoint-every (a waveform cannot be resumed)");
+  if (!(options.checkpoint_every >= 0.0) || !std::isfinite(options.checkpoint_every))
+    throw SceneError("--checkpoint-every: must be a positive number of simulated seconds");
+  if (nd.engine_formats && !options.backend.empty())
+    if (const std::string why = engine::formats_error(options.backend, *nd.engine_formats); !why.empty())
+      throw SceneError("--backend " + options.backend + ": " + scene.source + " sets driver.engine_formats; " + why);
+  return options.backend.empty() ? nd.backend : options.backend;
+}
+
+// Runs `run` from its current tick to the end, checkpointing as asked,
+// then writes the outputs to out_dir through a staging folder.
+RunSummary complete(SceneRun& run, const fs::path& out_dir, const RunOptions& options) {
+  std::int64_t every = 0;
+  if (options.checkpoint_every > 0.0) {
+    every = std::llround(options.checkpoint_every / run.tick_seconds());
+    if (every < 1)
+      throw SceneError("--checkpoint-every: " + std::to_string(options.checkpoint_every) +
+                       " s is shorter than one step of this scene (" + std::to_string(run.tick_seconds()) + " s)");
+  }
+  const fs::path checkpoint = checkpoint_path(out_dir);
+  const auto start = std::chrono::steady_clock::now();
+  while (run.tick() < run.ticks()) {
+    run.advance();
+    if (every > 0 && run.tick() % every == 0 && run.tick() < run.ticks()) {
+      nlohmann::json j = run.checkpoint();
+      j["checkpoint_every_s"] = options.checkpoint_every;
+      write_checkpoint_file(checkpoint, j);
+      if (options.on_checkpoint) options.on_checkpoint(checkpoint);
+    }
+  }
+  const auto stop = std::chrono::steady_clock::now();
+  StagingDir staging(out_dir);
+  RunSummary summary = run.finish(staging.path());
+  summary.wall_seconds = std::chrono::duration<double>(stop - start).count();
+  summary.realtime_factor = summary.wall_seconds > 0 ? summary.sim_seconds / summary.wall_seconds : 0.0;
+  if (options.before_commit) options.before_commit(staging.path());
+  staging.commit();
+  // The run is complete; its checkpoint is superseded by the outputs.
+  std::error_code ignored;
+  if (every > 0) fs::remove(checkpoint, ignored);
+  return summary;
+}
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptions& options) {
+  check_output_dir(out_dir);
+  const std::string backend = run_backend(scene, options);
+  // The waveform is written beside its final name and renamed on success.
+  RunOptions run_options = options;
+  if (!options.trace_fst.empty()) run_options.trace_fst = options.trace_fst + ".partial";
+  struct PartialTrace {
+    std::string path;
+    ~PartialTrace() {
+      std::error_code ignored;
+      if (!path.empty()) fs::remove(path, ignored);
+    }
+  } partial_trace{run_options.trace_fst};
+  SceneRun run(scene, backend, run_options);
+  RunSummary summary = complete(run, out_dir, run_options);
+  if (!options.trace_fst.empty()) {
+    fs::rename(partial_trace.path, options.trace_fst);
+    partial_trace.path.clear();
+  }
+  return summary;
+}
+
+RunSummary resume_run(const fs::path& checkpoint_file, const fs::path& out_dir, const RunOptions& options) {
+  const nlohmann::json j = read_checkpoint_file(checkpoint_file);
+  const std::string what = checkpoint_file.string();
+  if (!options.backend.empty() || !options.trace_fst.empty())
+    throw SceneError("resume: --backend and --trace are fixed by the checkpoint's run");
+  check_output_dir(out_dir);
+  Scene scene;
+  try {
+    scene = scene::parse_scene(j.at("scene"), j.at("scene_source").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError(what + ": " + e.what());
+  }
+  RunOptions run_options = options;
+  if (scene.neural.enabled) run_options.backend = j.at("backend").get<std::string>();
+  if (run_options.checkpoint_every == 0.0) run_options.checkpoint_every = j.value("checkpoint_every_s", 0.0);
+  const std::string backend = run_backend(scene, run_options);
+  SceneRun run(scene, backend, run_options);
+  try {
+    run.restore(j, what);
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError(what + ": damaged checkpoint: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError(what + ": " + e.what());
+  }
+  RunSummary summary = complete(run, out_dir, run_options);
+  // A checkpoint kept elsewhere than beside DIR is the user's to remove.
+  return summary;
+}
+
+}  // namespace lockworm::run

@@ -1,0 +1,71 @@
+// The run loop of a scene and its output files: the sine driver or a
+// circuit on a neural backend in closed loop with the body, checkpoints,
+// and resuming from one.
+#pragma once
+
+#include <filesystem>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "scene/scene.hpp"
+#include "analysis/gait.hpp"
+
+namespace lockworm::run {
+
+struct RunSummary {
+  double sim_seconds = 0.0;
+  double wall_seconds = 0.0;
+  double realtime_factor = 0.0;  // simulated seconds per wall-clock second
+  std::int64_t steps = 0;
+  analysis::GaitMetrics gait;
+  double body_length_m = 0.0;
+  int max_contacts = 0;
+  int max_contact_sweeps = 0;
+  std::int64_t unconverged_contact_steps = 0;
+  double mean_linear_iterations = 0.0;
+  // Neural driver only.
+  std::string backend;
+  std::string circuit;
+  std::int64_t neural_steps = 0;
+  std::uint32_t cycles_per_step = 0;     // engine cycles of one neural step (constant per circuit)
+  std::uint64_t engine_cycles = 0;       // all engine cycles of the run (rtl: simulated)
+  double deadline_slack_ns = 0.0;        // worst neural dt - cycles / FPGA clock
+  std::int64_t saturations = 0;          // sensory inputs clipped to the V format
+};
+
+struct RunOptions {
+  // Called every recorded frame with the simulated time (progress display).
+  std::function<void(double)> on_frame;
+  std::string backend;        // overrides driver.backend when not empty
+  std::string trace_fst;      // rtl backend: FST waveform of the engine
+  double trace_from = 0.0;    // simulated-time window of the waveform (s)
+  double trace_to = 1e300;
+  std::function<void(const std::string&)> on_warning;
+  // Called with the staging folder once every output file is complete and
+  // before it is renamed to DIR (the browser report is written here), so a
+  // failure in it leaves no DIR behind either.
+  std::function<void(const std::filesystem::path&)> before_commit;
+  // Simulated seconds between checkpoints (0: none). Each one replaces
+  // checkpoint_path(DIR) atomically; a completed run removes it.
+  double checkpoint_every = 0.0;
+  // Called after each checkpoint is written (the tests stop a run here).
+  std::function<void(const std::filesystem::path&)> on_checkpoint;
+};
+
+// Runs the scene and writes DIR/summary.json, DIR/trajectory.csv and
+// DIR/scene.resolved.json. Everything is written into a temporary sibling
+// folder that replaces DIR only when the run succeeded, so a failed run leaves
+// no half-written DIR. DIR may already exist only if empty or a previous
+// lockworm output (it has a summary.json).
+RunSummary run_scene(const scene::Scene& scene, const std::filesystem::path& out_dir, const RunOptions& options = {});
+
+// Continues the run a checkpoint holds to its end and writes its outputs to
+// out_dir, byte-identical to those of the uninterrupted run. The scene, the
+// backend and the checkpoint interval come from the checkpoint (options may
+// change the interval; backend and trace must be empty). A bad checkpoint
+// is a CheckpointError (bridge/checkpoint.hpp) naming the file.
+RunSummary resume_run(const std::filesystem::path& checkpoint, const std::filesystem::path& out_dir,
+                      const RunOptions& options = {});
+
+}  // namespace lockworm::run

@@ -1,0 +1,79 @@
+#include "run/wcon.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace lockworm::run {
+
+std::vector<Eigen::Vector2d> resample_midline(const std::vector<Eigen::Vector2d>& midline, int points) {
+  if (midline.size() < 2 || points < 2) throw std::invalid_argument("resample_midline: needs >= 2 points in and out");
+  std::vector<double> arc{0.0};
+  for (std::size_t i = 1; i < midline.size(); ++i) arc.push_back(arc.back() + (midline[i] - midline[i - 1]).norm());
+  std::vector<Eigen::Vector2d> out;
+  std::size_t seg = 1;
+  for (int k = 0; k < points; ++k) {
+    const double s = arc.back() * k / (points - 1);
+    while (seg + 1 < arc.size() && arc[seg] < s) ++seg;
+    const double len = arc[seg] - arc[seg - 1];
+    const double f = len > 0.0 ? std::clamp((s - arc[seg - 1]) / len, 0.0, 1.0) : 0.0;
+    out.push_back(midline[seg - 1] + f * (midline[seg] - midline[seg - 1]));
+  }
+  out.back() = midline.back();
+  return out;
+}
+
+namespace {
+
+// Fixed decimals: the same frames give the same bytes, and 0.1 um is far
+// below what the body model resolves.
+void append(std::string& out, double value, const char* format) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, value);
+  out += buf;
+}
+
+}  // namespace
+
+void write_wcon(const std::filesystem::path& file, const std::vector<analysis::MidlineFrame>& frames,
+                const std::string& scene, int points) {
+  std::string t = "[", x = "[", y = "[";
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::vector<Eigen::Vector2d> m = resample_midline(frames[i].points, points);
+    if (i > 0) {
+      t += ',';
+      x += ",\n  ";
+      y += ",\n  ";
+    }
+    append(t, frames[i].time, "%.6f");
+    x += '[';
+    y += '[';
+    for (int k = 0; k < points; ++k) {
+      if (k > 0) {
+        x += ',';
+        y += ',';
+      }
+      append(x, 1e3 * m[static_cast<std::size_t>(k)].x(), "%.4f");
+      append(y, 1e3 * m[static_cast<std::size_t>(k)].y(), "%.4f");
+    }
+    x += ']';
+    y += ']';
+  }
+  t += ']';
+  x += ']';
+  y += ']';
+  const nlohmann::json units = {{"t", "s"}, {"x", "mm"}, {"y", "mm"}};
+  const nlohmann::json metadata = {{"software", {{"name", "lockworm"}, {"settings", scene}}},
+                                   {"comment", "simulated; midline head first, " + std::to_string(points) +
+                                                   " points equally spaced in arc length"}};
+  std::ofstream out(file);
+  out << "{\n\"units\": " << units.dump() << ",\n\"metadata\": " << metadata.dump() << ",\n\"data\": [{\"id\": \"1\",\n\"t\": "
+      << t << ",\n\"x\": " << x << ",\n\"y\": " << y << "}]\n}\n";
+  if (!out) throw std::runtime_error(file.string() + ": write failed");
+}
+
+}  // namespace lockworm::run

@@ -1,0 +1,443 @@
+#include "scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "engine/factory.hpp"
+#include "scene/obstacles.hpp"
+
+namespace lockworm::scene {
+
+using stimuli::TouchStimulus;
+
+namespace {
+
+using nlohmann::json;
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// Reads one JSON object, remembers which keys were used and rejects the rest.
+// Every value read is also written to `resolved`, so the resolved scene holds
+// each default that applied.
+class Reader {
+ public:
+  Reader(const json& object, std::string path, std::string file, json& resolved)
+      : object_(object), path_(std::move(path)), file_(std::move(file)), resolved_(resolved) {
+    if (!object_.is_object()) fail(path_.empty() ? "the document" : path_, "must be a JSON object");
+    resolved_ = json::object();
+  }
+
+  [[noreturn]] void fail(const std::string& key_path, const std::string& why) const {
+    throw SceneError(file_ + ": " + key_path + ": " + why);
+  }
+
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  const json* find(const std::string& key) {
+    used_.insert(key);
+    const auto it = object_.find(key);
+    return it == object_.end() ? nullptr : &*it;
+  }
+
+  double number(const std::string& key, double fallback, double lo, double hi, const std::string& allowed) {
+    double value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_number()) fail(key_path(key), "must be a number; allowed: " + allowed);
+      value = v->get<double>();
+      if (!std::isfinite(value) || value < lo || value > hi)
+        fail(key_path(key), to_text(value) + " is out of range; allowed: " + allowed);
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  int integer(const std::string& key, int fallback, int lo, int hi) {
+    int value = fallback;
+    const std::string allowed = "an integer " + std::to_string(lo) + ".." + std::to_string(hi);
+    if (const json* v = find(key)) {
+      if (!v->is_number_integer()) fail(key_path(key), "must be " + allowed);
+      const auto raw = v->get<long long>();
+      if (raw < lo || raw > hi) fail(key_path(key), std::to_string(raw) + " is out of range; allowed: " + allowed);
+      value = static_cast<int>(raw);
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    bool value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_boolean()) fail(key_path(key), "must be true or false");
+      value = v->get<bool>();
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed) {
+    std::string value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_string()) fail(key_path(key), "must be a string; allowed: " + join(allowed));
+      value = v->get<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
+        fail(key_path(key), "'" + value + "' is not allowed; allowed: " + join(allowed));
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  std::array<double, 2> pair(const std::string& key, std::array<double, 2> fallback, double limit,
+                             const std::string& allowed) {
+    std::array<double, 2> value = fallback;
+    if (const json* v = find(key)) {
+      if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
+        fail(key_path(key), "must be an array of two numbers; allowed: " + allowed);
+      value = {(*v)[0].get<double>(), (*v)[1].get<double>()};
+      for (double x : value)
+        if (!std::isfinite(x) || std::abs(x) > limit) fail(key_path(key), "out of range; allowed: " + allowed);
+    }
+    resolved_[key] = value;
+    return value;
+  }
+
+  // An array of strings; absent means empty.
+  std::vector<std::string> strings(const std::string& key) {
+    std::vector<std::string> out;
+    if (const json* v = find(key)) {
+      if (!v->is_array()) fail(key_path(key), "must be an array of strings");
+      for (std::size_t i = 0; i < v->size(); ++i) {
+        if (!(*v)[i].is_string()) fail(key_path(key) + "[" + std::to_string(i) + "]", "must be a string");
+        out.push_back((*v)[i].get<std::string>());
+      }
+    }
+    resolved_[key] = out;
+    return out;
+  }
+
+  // An array of objects, each read by `read(reader, index)`; absent means empty.
+  template <typename Read>
+  void objects(const std::string& key, Read read) {
+    json& out = resolved_[key] = json::array();
+    const json* v = find(key);
+    if (!v) return;
+    if (!v->is_array()) fail(key_path(key), "must be an array of objects");
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      out.push_back(json::object());
+      Reader element((*v)[i], key_path(key) + "[" + std::to_string(i) + "]", file_, out.back());
+      read(element, i);
+      element.finish();
+    }
+  }
+
+  // A number that is only set when given (no default to fill in).
+  std::optional<double> optional_number(const std::string& key, double lo, double hi, const std::string& allowed) {
+    if (!object_.contains(key)) {
+      used_.insert(key);
+      return std::nullopt;
+    }
+    return number(key, 0.0, lo, hi, allowed);
+  }
+
+  // The keys of this object, for objects keyed by names.
+  std::vector<std::string> keys() const {
+    std::vector<std::string> out;
+    for (auto it = object_.begin(); it != object_.end(); ++it) out.push_back(it.key());
+    return out;
+  }
+
+  // A nested object; absent means all of its defaults.
+  Reader child(const std::string& key) {
+    static const json empty = json::object();
+    const json* v = find(key);
+    return Reader(v ? *v : empty, key_path(key), file_, resolved_[key]);
+  }
+
+  bool has(const std::string& key) const { return object_.contains(key); }
+
+  void finish() const {
+    std::vector<std::string> known(used_.begin(), used_.end());
+    for (auto it = object_.begin(); it != object_.end(); ++it)
+      if (!used_.count(it.key()))
+        fail(key_path(it.key()), "unknown key; allowed here: " + join(known));
+  }
+
+ private:
+  static std::string to_text(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  const json& object_;
+  std::string path_;
+  std::string file_;
+  json& resolved_;
+  std::set<std::string> used_;
+};
+
+void read_spring(Reader r, physics::BiphasicSpringParams& s) {
+  s.k1 = r.number("k1", s.k1, 0.0, 1e12, "0..1e12 N/m");
+  s.k2 = r.number("k2", s.k2, s.k1, 1e15, ">= k1, N/m");
+  s.threshold_strain = r.number("threshold_strain", s.threshold_strain, 1e-6, 10.0, "1e-6..10");
+  s.damping = r.number("damping", s.damping, 0.0, 1e9, "0..1e9 kg/s");
+  r.finish();
+}
+
+}  // namespace
+
+Scene parse_scene(const json& document, const std::string& name) {
+  Scene scene;
+  scene.source = name;
+  Reader top(document, "", name, scene.resolved);
+
+  {
+    Reader w = top.child("worm");
+    const std::string preset = w.choice("preset", "seed2014", physics::preset_names());
+    scene.physics = physics::preset_by_name(preset);
+    physics::ModelParams& p = scene.physics;
+    p.body.rings = w.integer("rings", p.body.rings, 13, 201);
+    p.body.nodes_per_ring = w.integer("nodes_per_ring", p.body.nodes_per_ring, 4, 12);
+    if (p.body.nodes_per_ring != 4 && p.body.nodes_per_ring != 6 && p.body.nodes_per_ring != 8 &&
+        p.body.nodes_per_ring != 12)
+      w.fail(w.key_path("nodes_per_ring"), std::to_string(p.body.nodes_per_ring) + " is not allowed; allowed: 4, 6, 8, 12");
+    p.body.length = 1e-3 * w.number("length_mm", 1e3 * p.body.length, 0.1, 10.0, "0.1..10 mm");
+    p.body.radius = 1e-6 * w.number("radius_um", 1e6 * p.body.radius, 5.0, 500.0, "5..500 um");
+    p.body.density = w.number("density_kg_m3", p.body.density, 1.0, 1e12, "1..1e12 kg/m^3");
+    const auto pos = w.pair("position_mm", {0.0, 0.0}, 1e3, "[x, y], |x|, |y| <= 1000 mm");
+    scene.pose.x = 1e-3 * pos[0];
+    scene.pose.y = 1e-3 * pos[1];
+    scene.pose.heading = w.number("heading_deg", 0.0, -360.0, 360.0, "-360..360 degrees") * std::numbers::pi / 180.0;
+    const std::string side =
+        w.choice("lying_on", preset == "physiological" ? "left" : "ventral", {"ventral", "left", "right"});
+    scene.pose.side = side == "left" ? physics::LyingSide::left
+                      : side == "right" ? physics::LyingSide::right
+                                        : physics::LyingSide::ventral;
+    read_spring(w.child("ring_spring"), p.ring);
+    read_spring(w.child("muscle_spring"), p.muscle);
+    p.active_rest_fraction = w.number("active_rest_fraction", p.active_rest_fraction, 0.05, 1.0, "0.05..1");
+    const std::string fem = w.choice("fem", physics::to_string(p.fem), {"corotational", "linear", "off"});
+    p.fem = fem == "off" ? physics::FemMode::off : fem == "linear" ? physics::FemMode::linear : physics::FemMode::corotational;
+    p.young_modulus = w.number("young_modulus_pa", p.young_modulus, 1.0, 1e10, "1..1e10 Pa");
+    p.poisson_ratio = w.number("poisson_ratio", p.poisson_ratio, 0.0, 0.49, "0..0.49");
+    w.finish();
+  }
+  physics::ModelParams& p = scene.physics;
+  {
+    Reader m = top.child("medium");
+    // agar: the plate, Coulomb friction, optional resistive-force drag.
+    // liquid: resistive-force drag from the viscosity (Gray & Hancock 1955),
+    // no plate and no net weight (a worm is nearly neutrally buoyant) unless
+    // the scene asks for them.
+    const bool liquid = m.choice("type", "agar", {"agar", "liquid"}) == "liquid";
+    p.floor = m.boolean("floor", liquid ? false : p.floor);
+    p.mu_along = m.number("mu_along", p.mu_along, 0.0, 10.0, "0..10");
+    p.mu_across = m.number("mu_across", p.mu_across, 0.0, 10.0, "0..10");
+    if (!m.boolean("gravity", !liquid)) p.gravity = physics::Vec3::Zero();
+    if (liquid) {
+      const double viscosity = m.number("viscosity_pa_s", 1e-3, 1e-5, 100.0, "1e-5..100 Pa s (water: 1e-3)");
+      const auto drag = physics::slender_body_drag(viscosity, p.body.length, p.body.radius);
+      p.drag_tangential = drag.tangential;
+      p.drag_normal = drag.normal;
+    } else {
+      p.drag_normal = m.number("drag_normal_pa_s", 0.0, 0.0, 1e3, "0..1000 Pa s per unit body length");
+      p.drag_tangential = p.drag_normal / m.number("drag_ratio", 10.0, 1.0, 1e3, "1..1000 (normal over tangential)");
+    }
+    m.finish();
+  }
+  {
+    Reader s = top.child("solver");
+    const std::string integ = s.choice("integrator", physics::to_string(p.integrator),
+                                       {"implicit-euler-cholmod", "implicit-euler-cg", "symplectic-euler"});
+    p.integrator = integ == "implicit-euler-cg"  ? physics::IntegratorKind::implicit_euler_cg
+                   : integ == "symplectic-euler" ? physics::IntegratorKind::symplectic_euler
+                                                 : physics::IntegratorKind::implicit_euler_cholmod;
+    p.dt = s.number("dt_s", p.dt, 1e-7, 1e-2, "1e-7..1e-2 s");
+    p.cg_tolerance = s.number("cg_tolerance", p.cg_tolerance, 1e-14, 1e-2, "1e-14..1e-2");
+    p.cg_max_iterations = s.integer("cg_max_iterations", p.cg_max_iterations, 1, 1000000);
+    p.contact_iterations = s.integer("contact_iterations", p.contact_iterations, 1, 100000);
+    p.contact_tolerance = s.number("contact_tolerance", p.contact_tolerance, 1e-15, 1e-1, "1e-15..0.1");
+    p.energy_tolerance = s.number("energy_tolerance", p.energy_tolerance, 1e-6, 1e9, "1e-6..1e9");
+    s.finish();
+  }
+  {
+    Reader d = top.child("driver");
+    const bool neural = d.choice("type", "sine", {"sine", "neural"}) == "neural";
+    const double preset_amplitude = p.preset == "physiological" ? 10.0 : 2000.0;
+    if (neural) {
+      NeuralDriver& nd = scene.neural;
+      nd.enabled = true;
+      nd.circuit = d.choice("circuit", nd.circuit, {"motor-circuit", "connectome"});
+      nd.backend = d.choice("backend", nd.backend, {"rtl", "hls", "float"});
+      if (d.has("engine_formats")) {
+        Reader q = d.child("engine_formats");
+        hls::Formats f;
+        f.v_frac = q.integer("v_frac_bits", f.v_frac, hls::kVFracMin, hls::kVFracMax);
+        f.k_frac = q.integer("k_frac_bits", f.k_frac, hls::kKFracMin, hls::kKFracMax);
+        q.finish();
+        if (const std::string why = engine::formats_error(nd.backend, f); !why.empty())
+          d.fail(d.key_path("engine_formats"), why + " (driver.backend is " + nd.backend + ")");
+        nd.engine_formats = f;
+      }
+      const std::string command = d.choice("command", "forward", {"forward", "backward", "none"});
+      nd.command = command == "forward" ? 1 : command == "backward" ? -1 : 0;
+      nd.neural_dt = d.number("neural_dt_s", p.dt, 1e-5, 0.1, "1e-5..0.1 s, a whole multiple of solver.dt_s");
+      const double ratio = nd.neural_dt / p.dt;
+      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0)
+        d.fail(d.key_path("neural_dt_s"), "must be a whole multiple of solver.dt_s (" + std::to_string(p.dt) + " s)");
+      nd.muscle_gain = d.number("muscle_gain", preset_amplitude, 0.0, 1e6, "0..1e6 (physics theta per unit engine theta)");
+      nd.stretch_gain_mV = d.number("stretch_gain_mV", nd.stretch_gain_mV, -1e5, 1e5, "-1e5..1e5 mV per unit strain");
+      nd.command_mV = d.number("command_mV", nd.command_mV, -500.0, 500.0, "-500..500 mV");
+      {
+        Reader g = d.child("senses");
+        nd.senses.touch_mV_per_uN = g.number("touch_mV_per_uN", nd.senses.touch_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
+        nd.senses.harsh_touch_mV_per_uN =
+            g.number("harsh_touch_mV_per_uN", nd.senses.harsh_touch_mV_per_uN, 0.0, 1e4, "0..1e4 mV/uN");
+        nd.senses.attractant_mV_per_mM =
+            g.number("attractant_mV_per_mM", nd.senses.attractant_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
+        nd.senses.repellent_mV_per_mM =
+            g.number("repellent_mV_per_mM", nd.senses.repellent_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
+        nd.senses.warmth_mV_per_K = g.number("warmth_mV_per_K", nd.senses.warmth_mV_per_K, 0.0, 1e4, "0..1e4 mV/K");
+        nd.senses.adaptation_tau_s = g.number("adaptation_tau_s", nd.senses.adaptation_tau_s, 1e-3, 1e3, "1e-3..1e3 s");
+        g.finish();
+      }
+      nd.fpga_clock_hz = 1e6 * d.number("fpga_clock_mhz", 1e-6 * nd.fpga_clock_hz, 0.1, 1000.0, "0.1..1000 MHz");
+      nd.require_realtime_hardware = d.boolean("require_realtime_hardware", nd.require_realtime_hardware);
+      nd.fault_hang_at_step = d.integer("fault_hang_at_step", 0, 0, 1000000000);
+      nd.ablate = d.strings("ablate");
+      d.finish();
+    } else {
+      physics::SineDriverParams& sd = scene.driver;
+      sd.amplitude = d.number("amplitude", preset_amplitude, 0.0, 1e6, "0..1e6 (C of seed eq. 7)");
+      sd.period = d.number("period_s", sd.period, 0.05, 100.0, "0.05..100 s");
+      sd.phase = d.number("phase_rad", sd.phase, -100.0, 100.0, "-100..100 rad");
+      sd.forward = d.choice("direction", "forward", {"forward", "backward"}) == "forward";
+      sd.plane = d.choice("plane", scene.pose.side == physics::LyingSide::ventral ? "left-right" : "dorsal-ventral",
+                          {"left-right", "dorsal-ventral"}) == "left-right"
+                     ? physics::BendPlane::left_right
+                     : physics::BendPlane::dorsal_ventral;
+      sd.onset = d.number("onset_s", sd.onset, 0.0, 1e5, "0..1e5 s");
+      d.finish();
+    }
+  }
+  top.objects("stimuli", [&](Reader& s, std::size_t) {
+    const std::string type =
+        s.choice("type", "touch", {"touch", "harsh_touch", "tap", "chemical", "temperature"});
+    if (type == "chemical") {
+      stimuli::ChemicalSource c;
+      c.repellent = s.choice("kind", "attractant", {"attractant", "repellent"}) == "repellent";
+      const auto xy = s.pair("at_mm", {0.0, 0.0}, 1e4, "[x, y] in mm, |x|, |y| <= 1e4");
+      c.at = 1e-3 * Eigen::Vector2d(xy[0], xy[1]);
+      c.peak_mM = s.number("peak_mM", c.peak_mM, 0.0, 1e4, "0..1e4 mM");
+      const bool gaussian = s.choice("profile", "gaussian", {"gaussian", "diffusion"}) == "gaussian";
+      c.profile = gaussian ? stimuli::ChemicalSource::Profile::gaussian : stimuli::ChemicalSource::Profile::diffusion;
+      if (gaussian) c.sigma_m = 1e-3 * s.number("sigma_mm", 1e3 * c.sigma_m, 1e-3, 1e3, "1e-3..1e3 mm");
+      else c.radius_m = 1e-3 * s.number("radius_mm", 1e3 * c.radius_m, 1e-3, 1e3, "1e-3..1e3 mm");
+      scene.environment.sources.push_back(c);
+      return;
+    }
+    if (type == "temperature") {
+      if (scene.environment.thermal) s.fail(s.key_path("type"), "a scene has at most one temperature field");
+      stimuli::ThermalGradient t;
+      const auto xy = s.pair("at_mm", {0.0, 0.0}, 1e4, "[x, y] in mm, |x|, |y| <= 1e4");
+      t.at = 1e-3 * Eigen::Vector2d(xy[0], xy[1]);
+      t.at_C = s.number("at_C", t.at_C, -20.0, 60.0, "-20..60 degrees C");
+      const auto g = s.pair("gradient_C_per_mm", {0.0, 0.0}, 100.0, "[gx, gy] in degrees C per mm, each within +-100");
+      t.gradient_C_per_m = 1e3 * Eigen::Vector2d(g[0], g[1]);
+      t.preferred_C = s.number("preferred_C", t.preferred_C, -20.0, 60.0, "-20..60 degrees C (the cultivation temperature)");
+      scene.environment.thermal = t;
+      return;
+    }
+    TouchStimulus t;
+    t.kind = type == "touch" ? TouchStimulus::Kind::gentle
+             : type == "harsh_touch" ? TouchStimulus::Kind::harsh
+                                     : TouchStimulus::Kind::tap;
+    t.time = s.number("time_s", t.time, 0.0, 1e5, "0..1e5 s");
+    t.duration = s.number("duration_s", t.kind == TouchStimulus::Kind::tap ? 0.2 : t.duration, 1e-6, 1e5,
+                          "1e-6..1e5 s");
+    if (t.kind != TouchStimulus::Kind::tap)
+      t.position = s.number("position", t.position, 0.0, 1.0, "0..1 (0 = head, 1 = tail)");
+    const double force = t.kind == TouchStimulus::Kind::harsh ? 100.0 : t.force_uN;
+    t.force_uN = s.number("force_uN", force, 0.0, 1e4, "0..10000 uN");
+    scene.touches.push_back(t);
+  });
+  if ((!scene.touches.empty() || !scene.environment.sources.empty() || scene.environment.thermal) &&
+      !scene.neural.enabled)
+    top.fail("stimuli", "stimuli are sensed by neurons; they need driver.type \"neural\"");
+  {
+    // Per neuron or class: the model and parameters that replace the
+    // circuit's, applied in key order (JSON objects are sorted, so "AVBL"
+    // comes after its class "AVB" and wins where both set a value).
+    Reader n = top.child("neurons");
+    scene.noise_mV = n.number("noise_mV", scene.noise_mV, 0.0, 100.0, "0..100 mV (standard deviation per neural step)");
+    Reader overrides = n.child("overrides");
+    for (const std::string& who : overrides.keys()) {
+      Reader o = overrides.child(who);
+      neural::NeuronOverride ov;
+      ov.neurons = who;
+      if (o.keys().empty())
+        overrides.fail(overrides.key_path(who),
+                       "sets nothing; allowed: model, capacitance_pF, leak_nS, rest_mV, on_mV, off_mV");
+      if (o.has("model"))
+        ov.model = o.choice("model", "graded", {"graded", "bistable"}) == "graded" ? neural::NeuronModel::graded
+                                                                                    : neural::NeuronModel::bistable;
+      ov.capacitance_pF = o.optional_number("capacitance_pF", 1e-3, 1e4, "1e-3..1e4 pF");
+      ov.leak_nS = o.optional_number("leak_nS", 0.0, 1e4, "0..1e4 nS");
+      ov.rest_mV = o.optional_number("rest_mV", -128.0, 127.0, "-128..127 mV");
+      ov.on_mV = o.optional_number("on_mV", -128.0, 127.0, "-128..127 mV");
+      ov.off_mV = o.optional_number("off_mV", -128.0, 127.0, "-128..127 mV");
+      o.finish();
+      scene.neuron_overrides.push_back(ov);
+    }
+    overrides.finish();
+    n.finish();
+    if ((!scene.neuron_overrides.empty() || scene.noise_mV > 0.0) && !scene.neural.enabled)
+      top.fail("neurons", "needs driver.type \"neural\"");
+  }
+  {
+    Reader r = top.child("run");
+    scene.run.duration = r.number("duration_s", scene.run.duration, 1e-6, 1e5, "1e-6..1e5 s");
+    scene.run.seed = r.integer("seed", scene.run.seed, 0, 2147483647);
+    scene.run.trajectory_every = r.integer("trajectory_every", scene.run.trajectory_every, 1, 1000000);
+    if (scene.neural.enabled) {
+      const auto per_neural = static_cast<int>(std::llround(scene.neural.neural_dt / p.dt));
+      if (scene.run.trajectory_every % per_neural != 0)
+        r.fail(r.key_path("trajectory_every"), "must be a multiple of the " + std::to_string(per_neural) +
+                                                   " physics steps of one neural step (driver.neural_dt_s)");
+    }
+    r.finish();
+  }
+  // Pillars and walls (bridge/obstacles.cpp).
+  p.obstacles = parse_obstacles(top.find("obstacles"), name, scene.resolved["obstacles"]);
+  top.finish();
+  try {
+    physics::validate(p);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(name + ": " + e.what());
+  }
+  check_start_clear_of_obstacles(scene);
+  return scene;
+}
+
+Scene load_scene(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw SceneError(file.string() + ": cannot open the scene file");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw SceneError(file.string() + ": not valid JSON: " + e.what());
+  }
+  return parse_scene(doc, file.string());
+}
+
+}  // namespace lockworm::scene

@@ -1,0 +1,75 @@
+// A scene file (JSON) compiled into everything a run needs: the physics
+// parameters, the worm's starting pose, the muscle driver and the run
+// settings. Every key is checked: unknown keys, wrong types and out-of-range
+// values raise SceneError naming the file and the key path. The schema is in
+// docs/scene.md.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "neural/circuits.hpp"
+#include "stimuli/touch.hpp"
+#include "hls/lw_formats.hpp"
+#include "physics/body.hpp"
+#include "physics/params.hpp"
+#include "physics/sine_driver.hpp"
+
+namespace lockworm::scene {
+
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunSettings {
+  double duration = 4.0;      // s of simulated time
+  int trajectory_every = 10;  // record every n-th physics step
+  int seed = 0;               // of the neurons' noise, the only random numbers a run uses
+};
+
+// driver.type "neural": a circuit on a neural backend, in closed loop.
+struct NeuralDriver {
+  bool enabled = false;
+  std::string circuit = "motor-circuit";  // motor-circuit | connectome
+  std::string backend = "rtl";            // rtl | hls | float
+  // driver.engine_formats: the fixed-point fraction bits of V and K; unset
+  // means the defaults (V Q7.8 / K Q1.14). Any allowed setting on hls; rtl
+  // only at the defaults; never on float.
+  std::optional<hls::Formats> engine_formats;
+  int command = 1;                        // +1 forward (AVB), -1 backward (AVA), 0 none
+  double neural_dt = 1e-3;                // s, a whole multiple of solver.dt_s
+  double muscle_gain = 2000.0;            // physics theta per unit engine theta
+  double stretch_gain_mV = 110.0;
+  double command_mV = 60.0;
+  neural::SenseGains senses;             // driver.senses
+  double fpga_clock_hz = 24e6;            // the iCE40 target's clock
+  bool require_realtime_hardware = false; // a missed deadline is an error, not a warning
+  std::int64_t fault_hang_at_step = 0;    // fault injection (tests): the engine hangs at this step; 0 = never
+  std::vector<std::string> ablate;        // neurons or classes removed from the circuit
+};
+
+struct Scene {
+  std::string source;  // file name, for messages
+  physics::ModelParams physics;
+  physics::Pose pose;
+  physics::SineDriverParams driver;
+  NeuralDriver neural;
+  RunSettings run;
+  std::vector<stimuli::TouchStimulus> touches;  // stimuli[] of type touch, harsh_touch and tap
+  stimuli::Environment environment;     // stimuli[] of type chemical and temperature
+  std::vector<neural::NeuronOverride> neuron_overrides;  // neurons.overrides
+  double noise_mV = 0.0;                                  // neurons.noise_mV
+  nlohmann::json resolved;  // the scene with every default filled in
+};
+
+Scene load_scene(const std::filesystem::path& file);
+// name is used in error messages in place of a file name.
+Scene parse_scene(const nlohmann::json& document, const std::string& name);
+
+}  // namespace lockworm::scene

@@ -1,0 +1,216 @@
+// The lockstep closed loop (body -> encoder -> backend -> theta -> body) on
+// every backend: the fixed one-step delay, rtl and hls bit-identical body
+// trajectories, the float reference's measured difference, determinism, and
+// the proprioceptive encoder's signs, and the motor circuit crawling forward
+// and backward.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+
+#include "bridge/closed_loop.hpp"
+#include "engine/factory.hpp"
+#include "analysis/gait.hpp"
+#include "physics/params.hpp"
+#include "physics/sine_driver.hpp"
+
+namespace lockworm::neural {
+
+using namespace lockworm::engine;
+using namespace lockworm::bridge;
+using namespace lockworm::stimuli;
+
+namespace {
+
+enum class Kind { rtl, hls, flt };
+
+std::unique_ptr<NeuralBackend> backend(Kind kind, const Network& net, double dt) {
+  return make_backend(kind == Kind::rtl ? "rtl" : kind == Kind::hls ? "hls" : "float", net, dt);
+}
+
+// One closed-loop world: the physiological body lying on its left side, as
+// in scenes/crawl-neural.json.
+struct World {
+  physics::ModelParams params = physics::preset_physiological();
+  physics::Model model;
+  physics::State state;
+  physics::Stepper stepper;
+  Circuit circuit;
+  std::unique_ptr<NeuralBackend> engine;
+  SensoryEncoder encoder;
+  ClosedLoop loop;
+
+  World(Kind kind, Circuit c, int command = 1)
+      : model(physics::Model::worm(params)),
+        state(model.initial_state(pose())),
+        stepper(model),
+        circuit(std::move(c)),
+        engine(backend(kind, circuit.network, params.dt)),
+        encoder(model, circuit, sensory(command)),
+        loop(model, state, stepper, *engine, encoder, LoopSettings{1, 10.0}) {}
+
+  static physics::Pose pose() {
+    physics::Pose p;
+    p.side = physics::LyingSide::left;
+    return p;
+  }
+  static SensoryParams sensory(int command) {
+    SensoryParams s;
+    s.stretch_gain_mV = 110.0;
+    s.command_mV = 60.0;
+    s.command = command;
+    return s;
+  }
+};
+
+bool same_bits(const physics::VecX& a, const physics::VecX& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+class Latency : public ::testing::TestWithParam<Kind> {};
+
+// An impulse into one sensory input at neural step n changes the theta the
+// body receives in interval n+1: not earlier, not later.
+TEST_P(Latency, ImpulseReachesTheBodyExactlyOneStepLater) {
+  World quiet(GetParam(), motor_circuit());
+  World kicked(GetParam(), motor_circuit());
+  const int target = kicked.circuit.network.find("VB_u6");
+  constexpr int kImpulseStep = 40;
+  for (int n = 0; n <= kImpulseStep + 1; ++n) {
+    if (n == kImpulseStep) kicked.loop.add_impulse(target, 200.0);
+    quiet.loop.advance();
+    kicked.loop.advance();
+    const bool differs = !same_bits(quiet.loop.applied_theta(), kicked.loop.applied_theta());
+    if (n <= kImpulseStep) {
+      ASSERT_FALSE(differs) << "theta changed already in interval " << n;
+    } else {
+      EXPECT_TRUE(differs) << "theta unchanged in interval " << n;
+    }
+  }
+  if (GetParam() != Kind::flt) {
+    EXPECT_EQ(kicked.engine->saturations(), 1) << "200 mV is beyond Q7.8";
+  }
+}
+INSTANTIATE_TEST_SUITE_P(EveryBackend, Latency, ::testing::Values(Kind::rtl, Kind::hls, Kind::flt),
+                         [](const auto& info) {
+                           return std::string(info.param == Kind::rtl ? "rtl" : info.param == Kind::hls ? "hls" : "float");
+                         });
+
+// rtl and hls: the same body, bit for bit, for 2 s of closed loop.
+void expect_rtl_equals_hls(const Circuit& circuit, int steps) {
+  World rtl(Kind::rtl, circuit);
+  World hls(Kind::hls, circuit);
+  for (int n = 0; n < steps; ++n) {
+    rtl.loop.advance();
+    hls.loop.advance();
+    for (int i = 0; i < rtl.engine->neuron_count(); ++i)
+      ASSERT_EQ(rtl.engine->potential_mV(i), hls.engine->potential_mV(i)) << "neuron " << i << " at step " << n;
+    ASSERT_TRUE(same_bits(rtl.state.x, hls.state.x)) << "body positions differ at step " << n;
+  }
+  EXPECT_EQ(rtl.engine->last_step_cycles(), hls.engine->last_step_cycles());
+}
+
+TEST(ClosedLoop, RtlAndHlsGiveBitIdenticalBodiesMotorCircuit) { expect_rtl_equals_hls(motor_circuit(), 2000); }
+
+TEST(ClosedLoop, RtlAndHlsGiveBitIdenticalBodiesConnectome) {
+  const std::filesystem::path dir = LOCKWORM_CONNECTOME_DIR;
+  if (!std::filesystem::is_directory(dir))
+    GTEST_SKIP() << "connectome tables not found in " << dir << " (set LOCKWORM_CONNECTOME_DIR)";
+  expect_rtl_equals_hls(connectome_circuit(dir), 2000);
+}
+
+// float is the reference for quantisation error: measured, not asserted zero.
+TEST(ClosedLoop, FloatAgainstHlsIsMeasured) {
+  World flt(Kind::flt, motor_circuit());
+  World hls(Kind::hls, motor_circuit());
+  double worst = 0.0;
+  for (int n = 0; n < 1000; ++n) {
+    flt.loop.advance();
+    hls.loop.advance();
+    worst = std::max(worst, (flt.state.x - hls.state.x).cwiseAbs().maxCoeff());
+  }
+  ASSERT_TRUE(std::isfinite(worst));
+  RecordProperty("max_node_difference_um", std::to_string(worst * 1e6));
+  std::printf("float vs hls, 1 s closed loop: largest node position difference %.3f um\n", worst * 1e6);
+}
+
+TEST(ClosedLoop, SameBackendTwiceIsBitIdentical) {
+  World a(Kind::hls, motor_circuit());
+  World b(Kind::hls, motor_circuit());
+  for (int n = 0; n < 300; ++n) {
+    a.loop.advance();
+    b.loop.advance();
+  }
+  EXPECT_TRUE(same_bits(a.state.x, b.state.x));
+}
+
+// Bending the body ventrally (ventral muscles contracted) shortens the
+// ventral side: the encoder then drives the ventral B-type neurons behind the
+// bend up (they copy it) and the dorsal ones down.
+TEST(SensoryEncoder, StretchSignsFollowTheBend) {
+  World w(Kind::hls, motor_circuit());
+  // The ventral muscles contract, ramped up over 0.1 s: switched on at full
+  // strength in one step, the body's first step gains 1.6 times its energy
+  // and the stepper's energy guard stops it (docs/physics.md).
+  w.state.theta = physics::VecX::Zero(anatomy::kMuscleCount);
+  for (int k = 0; k < 300; ++k) {
+    for (int m = 0; m < anatomy::kMuscleCount; ++m)
+      if (anatomy::muscle_quadrant(m) == physics::Quadrant::vl || anatomy::muscle_quadrant(m) == physics::Quadrant::vr)
+        w.state.theta[m] = 10.0 * std::min(1.0, (k + 1) / 100.0);
+    w.stepper.step(w.state);
+  }
+  std::vector<double> dorsal, ventral;
+  w.encoder.segment_strain(w.state, dorsal, ventral);
+  const std::size_t mid = dorsal.size() / 2;
+  EXPECT_LT(ventral[mid], dorsal[mid]);
+  std::vector<double> drive;
+  w.encoder.encode(w.state, bridge::SenseLevels{}, drive);
+  const Network& net = w.circuit.network;
+  EXPECT_LT(drive[static_cast<std::size_t>(net.find("DB_u6"))], 0.0);
+  EXPECT_GT(drive[static_cast<std::size_t>(net.find("VB_u6"))], 0.0);
+  // The command drive reaches AVB only (forward).
+  EXPECT_EQ(drive[static_cast<std::size_t>(net.find("AVB"))], 60.0);
+  EXPECT_EQ(drive[static_cast<std::size_t>(net.find("AVA"))], 0.0);
+}
+
+// The motor circuit's gait, 6 s of closed loop on the hls backend (the rtl
+// gives the same bits, above): AVB drive gives a head-to-tail wave and
+// forward motion, AVA drive the mirror image. The bounds are the behaviour
+// wanted (a wave at the oscillator's rhythm, about 0.55 Hz, travelling the
+// right way, and a tenth of a millimetre per second or so, the worm's own
+// order), with the measured values printed for the record.
+analysis::GaitMetrics crawl(int command) {
+  World w(Kind::hls, motor_circuit(), command);
+  std::vector<analysis::MidlineFrame> frames;
+  for (int n = 0; n < 6000; ++n) {
+    w.loop.advance();
+    if (n % 10 != 0) continue;
+    analysis::MidlineFrame f;
+    f.time = w.state.time;
+    for (const physics::Vec3& c : physics::ring_centres(w.model, w.state.x)) f.points.emplace_back(c.x(), c.y());
+    frames.push_back(std::move(f));
+  }
+  const analysis::GaitMetrics g = analysis::measure_gait(frames, Eigen::Vector2d(1.0, 0.0));
+  std::printf("%s: %.3f mm in 6 s, %.3f Hz, wavelength %.2f body lengths, wave direction %+.0f\n",
+              command > 0 ? "forward" : "backward", 1e3 * g.distance_m, g.frequency_hz, g.wavelength_body_lengths,
+              g.wave_direction);
+  return g;
+}
+
+void expect_crawl(const analysis::GaitMetrics& g, double sign) {
+  EXPECT_GT(sign * g.distance_m, 0.2e-3) << "less than 0.2 mm in 6 s";
+  EXPECT_NEAR(g.frequency_hz, 0.55, 0.15);
+  EXPECT_EQ(g.wave_direction, sign);
+  EXPECT_GT(g.wavelength_body_lengths, 0.4);
+  EXPECT_LT(g.wavelength_body_lengths, 1.6);
+}
+
+TEST(MotorCircuit, AvbDriveCrawlsForwardHeadFirst) { expect_crawl(crawl(+1), +1.0); }
+TEST(MotorCircuit, AvaDriveCrawlsBackward) { expect_crawl(crawl(-1), -1.0); }
+
+}  // namespace
+}  // namespace lockworm::neural

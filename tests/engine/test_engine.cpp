@@ -1,0 +1,295 @@
+// The RTL engine (Verilator) against its HLS twin, bit for bit: random
+// networks from 1 neuron to full capacity with every format's extremes, the
+// cycle formula on every step, the host port's access rules, and
+// X-robustness under Verilator's three reset policies; at the default
+// formats and again at V Q7.6 / K Q1.10, the second model built
+// (-GVFrac=6 -GKFrac=10), where every field sits at other bit positions.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "engine/rtl_host_port.hpp"
+#include "hls/random_image.hpp"
+
+namespace lockworm {
+namespace {
+
+using hls::address;
+
+constexpr hls::Formats kNarrow{6, 10};
+
+struct Case {
+  const char* name;
+  hls::RandomSpec spec;
+  int steps;
+  uint64_t seed;
+};
+
+void expect_equivalent(const Case& c, const engine::RtlOptions& rtl_options = {},
+                       const hls::Formats& formats = hls::kDefaultFormats) {
+  std::mt19937_64 rng(c.seed);
+  auto config = std::make_unique<hls::EngineConfig>();
+  auto state = std::make_unique<hls::EngineState>();
+  hls::random_engine(rng, c.spec, *config, *state, formats);
+  hls::HlsHostPort golden(formats);
+  engine::RtlHostPort rtl(rtl_options, formats);
+  hls::load(golden, formats, *config, *state);
+  hls::load(rtl, formats, *config, *state);
+  const uint32_t formula = hls::step_cycles(*config);
+  for (int step = 0; step < c.steps; ++step) {
+    for (const auto& [addr, data] : hls::random_inputs(rng, c.spec.neurons, c.spec.extreme_fraction, formats)) {
+      golden.write(addr, data);
+      rtl.write(addr, data);
+    }
+    EXPECT_EQ(golden.step(), formula);
+    ASSERT_EQ(rtl.step(), formula) << c.name << ": cycles at step " << step;
+    const auto want = hls::read_outputs(golden, c.spec.neurons, c.spec.muscles);
+    const auto got = hls::read_outputs(rtl, c.spec.neurons, c.spec.muscles);
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i)
+      ASSERT_EQ(got[i], want[i]) << c.name << ": output word " << i << " at step " << step;
+  }
+}
+
+const Case kCases[] = {
+    {"one neuron, no entries", {1, 0, 0, 0, 0.1}, 20, 1},
+    {"one neuron, self entries", {1, 5, 1, 2, 0.2}, 20, 2},
+    {"small", {7, 40, 3, 9, 0.1}, 40, 3},
+    {"saturating", {16, 300, 8, 40, 0.6}, 30, 4},
+    {"medium", {100, 2000, 40, 200, 0.05}, 20, 5},
+    {"motor-circuit sized", {80, 600, 95, 200, 0.02}, 30, 6},
+};
+
+TEST(EngineEquivalence, RandomNetworksMatchBitForBit) {
+  for (const Case& c : kCases) expect_equivalent(c);
+}
+
+TEST(EngineEquivalence, FullCapacity) {
+  const Case c{"capacity", {hls::kMaxNeurons, hls::kMaxEntries - 1000, hls::kMaxMuscles, 1000, 0.05}, 4, 7};
+  expect_equivalent(c);
+}
+
+void many_seeds(const hls::Formats& formats, uint64_t first, uint64_t last) {
+  for (uint64_t seed = first; seed < last; ++seed) {
+    std::mt19937_64 pick(seed);
+    const int n = std::uniform_int_distribution<int>(1, 40)(pick);
+    const int e = std::uniform_int_distribution<int>(0, 200)(pick);
+    const int m = std::uniform_int_distribution<int>(0, 12)(pick);
+    const int me = std::uniform_int_distribution<int>(0, 30)(pick);
+    expect_equivalent({"seeded", {n, e, m, m > 0 ? me : 0, 0.15}, 10, seed}, {}, formats);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+TEST(EngineEquivalence, ManySeeds) { many_seeds(hls::kDefaultFormats, 100, 140); }
+
+// The same vectors under +verilator+rand+reset+0, +1 and +2 (and two seeds
+// of the random policy): no output may depend on an unreset bit.
+void x_robust(const hls::Formats& formats) {
+  const Case c{"x-robust", {30, 400, 20, 60, 0.1}, 15, 11};
+  for (int policy : {0, 1, 2}) {
+    for (int seed : {1, 7}) {
+      SCOPED_TRACE("rand_reset " + std::to_string(policy) + " seed " + std::to_string(seed));
+      engine::RtlOptions options;
+      options.rand_reset = policy;
+      options.seed = seed;
+      expect_equivalent(c, options, formats);
+      if (::testing::Test::HasFatalFailure()) return;
+      if (policy != 2) break;
+    }
+  }
+}
+
+TEST(EngineEquivalence, XRobustUnderAllResetPolicies) { x_robust(hls::kDefaultFormats); }
+
+// Away from the defaults: the V Q7.6 / K Q1.10 model against the HLS kernel
+// instantiated at the same formats.
+TEST(EngineEquivalenceNarrow, RandomNetworksMatchBitForBit) {
+  for (const Case& c : kCases) {
+    expect_equivalent(c, {}, kNarrow);
+    if (HasFatalFailure()) return;
+  }
+}
+
+TEST(EngineEquivalenceNarrow, FullCapacity) {
+  const Case c{"capacity", {hls::kMaxNeurons, hls::kMaxEntries - 1000, hls::kMaxMuscles, 1000, 0.05}, 3, 8};
+  expect_equivalent(c, {}, kNarrow);
+}
+
+TEST(EngineEquivalenceNarrow, ManySeeds) { many_seeds(kNarrow, 200, 230); }
+
+TEST(EngineEquivalenceNarrow, XRobustUnderAllResetPolicies) { x_robust(kNarrow); }
+
+// A field keeps only the bits its format holds: all ones written, the
+// field's own mask read back.
+void expect_field_width(hls::HostPort& port, uint32_t addr, uint32_t stored) {
+  port.write(addr, 0xFFFFFFFFu);
+  EXPECT_EQ(port.read(addr), stored) << "address 0x" << std::hex << addr;
+}
+
+// The stored widths at V Q7.6 (14 bits) and K Q1.10 (12 bits), in both twins:
+// each region keeps exactly its format's bits, the latch sits at bit 14, and
+// an entry's index field starts at bit 12.
+TEST(EngineHostPortNarrow, FieldWidthsFollowTheFormats) {
+  engine::RtlHostPort rtl({}, kNarrow);
+  hls::HlsHostPort golden(kNarrow);
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    expect_field_width(*port, address(hls::kRegionV, 3), 0x7FFFu);  // V[13:0] and the latch at bit 14
+    expect_field_width(*port, address(hls::kRegionIExt, 3), 0x3FFFu);
+    expect_field_width(*port, address(hls::kRegionKLeak, 3), 0xFFFu);
+    expect_field_width(*port, address(hls::kRegionSigmoid, 3), 0xFFFu);
+    expect_field_width(*port, address(hls::kRegionTheta, 3), 0xFFFu);
+    expect_field_width(*port, address(hls::kRegionReg, hls::kRegEExc), 0x3FFFu);
+    expect_field_width(*port, address(hls::kRegionReg, hls::kRegThetaMax), 0xFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
+  }
+  // One neuron with a single excitatory self-entry of weight 1.0 (1024) on a
+  // table of 0.5 (512): S = 2^19, se = round(2^19 / 2^10) = 512 (0.5), and
+  // with V = 0, E_exc = 64 mV (4096), k_leak = 0: acc = 512 * 4096 = 2^21,
+  // V' = round(2^21 / 2^10) = 2048 = 32 mV. Hand-computed, for both twins.
+  auto c = std::make_unique<hls::EngineConfig>();
+  auto s = std::make_unique<hls::EngineState>();
+  c->n_neurons = 1;
+  c->e_exc = 64 << 6;
+  for (int32_t& x : c->sigmoid) x = 512;
+  c->entry[0] = hls::make_entry(kNarrow, hls::kKindExc, 0, 1024);
+  EXPECT_EQ(c->entry[0], (0u << 30) | (0u << 12) | 1024u);
+  c->row_end[0] = 1;
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    hls::load(*port, kNarrow, *c, *s);
+    port->step();
+    EXPECT_EQ(port->read(address(hls::kRegionV, 0)), 2048u);
+  }
+}
+
+TEST(EngineHostPortNarrow, UnbuiltFormatsAreRefused) {
+  EXPECT_EQ(engine::RtlHostPort::built_formats().front(), hls::kDefaultFormats);
+  try {
+    engine::RtlHostPort rtl({}, hls::Formats{4, 8});
+    ADD_FAILURE() << "an rtl port at V Q7.4 / K Q1.8 was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("V Q7.4 / K Q1.8"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("V Q7.6 / K Q1.10"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(hls::HlsHostPort(hls::Formats{3, 14}), std::invalid_argument);
+  EXPECT_THROW(hls::HlsHostPort(hls::Formats{8, 20}), std::invalid_argument);
+}
+
+TEST(EngineHostPort, IdentityCapacitiesAndAccessErrors) {
+  engine::RtlHostPort rtl;
+  hls::HlsHostPort golden;
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegId)), hls::kIdValue);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegMaxNeurons)), uint32_t(hls::kMaxNeurons));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegMaxEntries)), uint32_t(hls::kMaxEntries));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegMaxMuscles)), uint32_t(hls::kMaxMuscles));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
+    // Past a region's depth: ignored, read as zero, sticky error until cleared.
+    port->write(address(hls::kRegionTheta, hls::kMaxMuscles), 5);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusAccessError);
+    EXPECT_EQ(port->read(address(hls::kRegionSigmoid, hls::kSigmoidSize)), 0u);
+    EXPECT_EQ(port->read(address(13, 0)), 0u);
+    port->write(address(hls::kRegionReg, hls::kRegStatus), hls::kStatusAccessError);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), 0u);
+    // Field widths: what is stored is what the formats hold.
+    expect_field_width(*port, address(hls::kRegionRowEnd, 3), 0x7FFFu);
+    expect_field_width(*port, address(hls::kRegionV, 3), 0x1FFFFu);
+    port->write(address(hls::kRegionReg, hls::kRegNNeurons), 0xFFFFu);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegNNeurons)), 0x3FFu);
+    port->write(address(hls::kRegionReg, hls::kRegNNeurons), 0);
+    // An empty engine still steps, in the formula's constant cycles.
+    EXPECT_EQ(port->step(), hls::step_cycles(0, 0, 0));
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusDone);
+    EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegSteps)), 1u);
+  }
+}
+
+// Tracing is observation only: the same vectors with an FST waveform give the
+// same outputs, and the file holds the run.
+TEST(EngineEquivalence, FstTraceDoesNotChangeResults) {
+  const auto path = std::filesystem::temp_directory_path() / "lockworm_test_engine.fst";
+  std::filesystem::remove(path);
+  engine::RtlOptions options;
+  options.trace_fst = path.string();
+  expect_equivalent({"traced", {12, 80, 4, 10, 0.1}, 5, 31}, options);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  std::filesystem::remove(path);
+}
+
+// Comparisons exactly at their thresholds, which random values rarely hit:
+// the bistable latch at V == on and V == off, and theta clamped from -1 LSB.
+TEST(EngineEquivalence, ThresholdBoundaries) {
+  auto c = std::make_unique<hls::EngineConfig>();
+  auto s = std::make_unique<hls::EngineState>();
+  c->n_neurons = 3;
+  c->n_muscles = 1;
+  for (int i = 0; i < 3; ++i) c->type[i] = 1;
+  c->type[2] = 0;
+  // Leak gain 0 and no inputs: V stays where it is.
+  s->v[0] = 1000, c->v_on[0] = 1000, c->v_off[0] = -1000, s->on[0] = 0;  // must switch on
+  s->v[1] = -1000, c->v_on[1] = 1000, c->v_off[1] = -1000, s->on[1] = 1; // must switch off
+  for (int i = 0; i < hls::kSigmoidSize; ++i) c->sigmoid[i] = hls::kKOne;
+  c->row_end[0] = c->row_end[1] = c->row_end[2] = 0;
+  c->entry[0] = hls::make_entry(hls::kKindExc, 2, -1);  // drive = round(-1 * 1.0) = -1 LSB
+  c->muscle_row_end[0] = 1;
+  c->muscle_alpha = hls::kKOne;
+  c->theta_max = 100;
+  s->theta[0] = 0;
+  hls::HlsHostPort golden;
+  engine::RtlHostPort rtl;
+  hls::load(golden, *c, *s);
+  hls::load(rtl, *c, *s);
+  golden.step();
+  rtl.step();
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    EXPECT_EQ(port->read(address(hls::kRegionV, 0)), (1u << 16) | 1000u);
+    EXPECT_EQ(port->read(address(hls::kRegionV, 1)), static_cast<uint16_t>(-1000));
+    EXPECT_EQ(port->read(address(hls::kRegionTheta, 0)), 0u);
+  }
+}
+
+// A hung engine (fault injection: done never rises) ends the step with an
+// error that names the step, never a hang of the host.
+TEST(EngineHostPort, HangFaultIsReportedNotWaitedFor) {
+  engine::RtlOptions options;
+  options.cycle_budget = 5000;
+  engine::RtlHostPort rtl(options);
+  hls::HlsHostPort golden;
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    EXPECT_EQ(port->step(), hls::step_cycles(0, 0, 0));
+    port->arm_hang_fault();
+    try {
+      port->step();
+      ADD_FAILURE() << "a hung step returned";
+    } catch (const hls::EngineHangError& e) {
+      EXPECT_NE(std::string(e.what()).find("step 2"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(rtl.read(address(hls::kRegionReg, hls::kRegStatus)) & hls::kStatusBusy, hls::kStatusBusy);
+}
+
+// Neuron and muscle counts above capacity clamp to it, in both twins.
+TEST(EngineHostPort, OversizedCountsClamp) {
+  std::mt19937_64 rng(21);
+  auto config = std::make_unique<hls::EngineConfig>();
+  auto state = std::make_unique<hls::EngineState>();
+  hls::random_engine(rng, {hls::kMaxNeurons, 64, 2, 4, 0.0}, *config, *state);
+  hls::HlsHostPort golden;
+  engine::RtlHostPort rtl;
+  hls::load(golden, *config, *state);
+  hls::load(rtl, *config, *state);
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    port->write(address(hls::kRegionReg, hls::kRegNNeurons), 1000);
+    port->write(address(hls::kRegionReg, hls::kRegNMuscles), 255);
+  }
+  const uint32_t c1 = rtl.step();
+  EXPECT_EQ(c1, golden.step());
+  EXPECT_EQ(hls::read_outputs(rtl, hls::kMaxNeurons, 2), hls::read_outputs(golden, hls::kMaxNeurons, 2));
+}
+
+}  // namespace
+}  // namespace lockworm

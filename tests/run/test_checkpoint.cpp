@@ -1,0 +1,246 @@
+// Checkpoint and resume: a run stopped after a checkpoint and resumed from
+// it must end with the same bytes, in every output file, as the run that was
+// never stopped; the reference is that uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "run/checkpoint.hpp"
+#include "run/run.hpp"
+#include "scene/scene.hpp"
+
+namespace lockworm::bridge {
+
+using namespace lockworm::scene;
+using namespace lockworm::run;
+using namespace lockworm::stimuli;
+using namespace lockworm::analysis;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Stop {};  // thrown from on_checkpoint: the run dies there
+
+std::string bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+fs::path temp(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("lockworm-checkpoint-" + name);
+  fs::remove_all(p);
+  fs::remove(checkpoint_path(p));
+  return p;
+}
+
+// A short touch experiment: engine, loop, touch state and stimuli log all
+// carry across the checkpoint (the touch starts before it and ends after),
+// and so do ASE's adapted level and the seeded noise.
+Scene touch_scene(const std::string& backend) {
+  return parse_scene(nlohmann::json::parse(R"({
+    "worm": {"rings": 13, "lying_on": "left"},
+    "driver": {"type": "neural", "circuit": "motor-circuit", "backend": ")" + backend + R"("},
+    "stimuli": [{"type": "touch", "time_s": 0.05, "duration_s": 0.1, "position": 0.05, "force_uN": 2.0},
+                {"type": "chemical", "at_mm": [1.0, 0.5], "sigma_mm": 0.5}],
+    "neurons": {"noise_mV": 2.0},
+    "run": {"duration_s": 0.2, "trajectory_every": 5, "seed": 7}})"),
+                     "touch.json");
+}
+
+Scene sine_scene(const std::string& integrator) {
+  return parse_scene(nlohmann::json::parse(R"({
+    "worm": {"rings": 13},
+    "solver": {"integrator": ")" + integrator + R"("},
+    "run": {"duration_s": 0.12, "trajectory_every": 5}})"),
+                     "sine.json");
+}
+
+void expect_same_outputs(const fs::path& a, const fs::path& b) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(a)) {
+    const fs::path other = b / entry.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_EQ(bytes(entry.path()), bytes(other)) << entry.path().filename();
+    ++files;
+  }
+  EXPECT_EQ(files, std::distance(fs::directory_iterator(b), fs::directory_iterator()));
+}
+
+// Runs `scene` once straight through and once stopped at its second
+// checkpoint and resumed, and compares every output.
+void check_resume(const Scene& scene, const std::string& name) {
+  const fs::path straight = temp(name + "-straight");
+  const fs::path stopped = temp(name + "-stopped");
+  run_scene(scene, straight);
+
+  RunOptions options;
+  options.checkpoint_every = 0.04;
+  int written = 0;
+  options.on_checkpoint = [&](const fs::path& file) {
+    EXPECT_EQ(file, checkpoint_path(stopped));
+    EXPECT_FALSE(fs::exists(file.string() + ".partial"));
+    if (++written == 2) throw Stop{};
+  };
+  EXPECT_THROW(run_scene(scene, stopped, options), Stop);
+  EXPECT_FALSE(fs::exists(stopped)) << "a stopped run must leave no output folder";
+  ASSERT_TRUE(fs::exists(checkpoint_path(stopped)));
+
+  RunOptions resume;
+  resume_run(checkpoint_path(stopped), stopped, resume);
+  expect_same_outputs(straight, stopped);
+  EXPECT_FALSE(fs::exists(checkpoint_path(stopped))) << "a completed run removes its checkpoint";
+  fs::remove_all(straight);
+  fs::remove_all(stopped);
+}
+
+TEST(Checkpoint, ResumedNeuralRunIsByteIdenticalOnHls) { check_resume(touch_scene("hls"), "hls"); }
+// The engine's state goes out and back in through the host port, as on the FPGA.
+TEST(Checkpoint, ResumedNeuralRunIsByteIdenticalOnRtl) { check_resume(touch_scene("rtl"), "rtl"); }
+TEST(Checkpoint, ResumedNeuralRunIsByteIdenticalOnFloat) { check_resume(touch_scene("float"), "float"); }
+// CG starts from the previous step's solution: that guess is state too.
+TEST(Checkpoint, ResumedSineRunIsByteIdenticalWithCg) { check_resume(sine_scene("implicit-euler-cg"), "cg"); }
+TEST(Checkpoint, ResumedSineRunIsByteIdenticalWithCholmod) {
+  check_resume(sine_scene("implicit-euler-cholmod"), "cholmod");
+}
+
+// Obstacles: warm starts are keyed by (node, surface), so the surfaces of
+// the last step's contacts are state as well. Two walls 40 um either side of
+// the straight body (28 um half-width) are touched as soon as it bends.
+TEST(Checkpoint, ResumedRunBetweenWallsIsByteIdentical) {
+  const Scene scene = parse_scene(nlohmann::json::parse(R"({
+    "worm": {"rings": 13, "lying_on": "left"},
+    "driver": {"type": "neural", "circuit": "motor-circuit", "backend": "hls"},
+    "obstacles": [{"type": "wall", "x_mm": 0, "y_mm": -0.04, "normal": [0, 1], "mu": 0.2},
+                  {"type": "wall", "x_mm": 0, "y_mm": 0.04, "normal": [0, -1], "mu": 0.2}],
+    "run": {"duration_s": 0.2, "trajectory_every": 5}})"),
+                                  "walls.json");
+  // The stop at the second checkpoint must hold wall contacts.
+  const fs::path probe = temp("walls-probe");
+  RunOptions options;
+  options.checkpoint_every = 0.04;
+  int written = 0;
+  options.on_checkpoint = [&](const fs::path&) {
+    if (++written == 2) throw Stop{};
+  };
+  EXPECT_THROW(run_scene(scene, probe, options), Stop);
+  const nlohmann::json saved = nlohmann::json::from_cbor(bytes(checkpoint_path(probe)));
+  const auto surfaces = saved["state"]["contact_surfaces"].get<std::vector<int>>();
+  EXPECT_TRUE(std::any_of(surfaces.begin(), surfaces.end(), [](int s) { return s >= 0; }))
+      << "no wall contact at the checkpoint: the test would not test the surfaces";
+  fs::remove(checkpoint_path(probe));
+  check_resume(scene, "walls");
+}
+
+// Checkpointing itself must not change the run.
+TEST(Checkpoint, CheckpointedRunMatchesThePlainRun) {
+  const Scene scene = touch_scene("hls");
+  const fs::path plain = temp("plain");
+  const fs::path checked = temp("checked");
+  run_scene(scene, plain);
+  RunOptions options;
+  options.checkpoint_every = 0.01;
+  int written = 0;
+  options.on_checkpoint = [&](const fs::path&) { ++written; };
+  run_scene(scene, checked, options);
+  EXPECT_EQ(written, 19);  // at 0.01 .. 0.19 s; none at the end
+  expect_same_outputs(plain, checked);
+  fs::remove_all(plain);
+  fs::remove_all(checked);
+}
+
+class BadCheckpoint : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // One folder per test: ctest runs them in parallel.
+    out_ = temp(std::string("bad-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    RunOptions options;
+    options.checkpoint_every = 0.04;
+    options.on_checkpoint = [](const fs::path&) { throw Stop{}; };
+    EXPECT_THROW(run_scene(touch_scene("hls"), out_, options), Stop);
+    good_ = nlohmann::json::from_cbor(bytes(checkpoint_path(out_)));
+  }
+  void TearDown() override {
+    fs::remove(checkpoint_path(out_));
+    fs::remove_all(out_);
+  }
+  void write(const nlohmann::json& j) {
+    const auto cbor = nlohmann::json::to_cbor(j);
+    std::ofstream(checkpoint_path(out_), std::ios::binary)
+        .write(reinterpret_cast<const char*>(cbor.data()), static_cast<std::streamsize>(cbor.size()));
+  }
+  void expect_error(const std::string& text) {
+    try {
+      resume_run(checkpoint_path(out_), out_);
+      FAIL() << "resumed a bad checkpoint";
+    } catch (const CheckpointError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(checkpoint_path(out_).string()), std::string::npos) << what;
+      EXPECT_NE(what.find(text), std::string::npos) << what;
+    }
+    EXPECT_FALSE(fs::exists(out_));
+  }
+  fs::path out_;
+  nlohmann::json good_;
+};
+
+TEST_F(BadCheckpoint, GarbageIsNotACheckpoint) {
+  std::ofstream(checkpoint_path(out_)) << "not cbor";
+  expect_error("not a lockworm checkpoint");
+}
+
+TEST_F(BadCheckpoint, TruncatedFileIsRejected) {
+  const std::string all = bytes(checkpoint_path(out_));
+  std::ofstream(checkpoint_path(out_), std::ios::binary) << all.substr(0, all.size() / 2);
+  expect_error("not a lockworm checkpoint");
+}
+
+TEST_F(BadCheckpoint, OtherVersionIsRejected) {
+  good_["version"] = 99;
+  write(good_);
+  expect_error("version 99");
+}
+
+TEST_F(BadCheckpoint, BodyOfAnotherSizeIsRejected) {
+  auto x = good_["state"]["x"].get<std::vector<double>>();
+  x.resize(x.size() - 3);
+  good_["state"]["x"] = x;
+  write(good_);
+  expect_error("nodes");
+}
+
+TEST_F(BadCheckpoint, EngineOfAnotherSizeIsRejected) {
+  auto words = good_["engine"]["integers"].get<std::vector<std::int64_t>>();
+  words.pop_back();
+  good_["engine"]["integers"] = words;
+  write(good_);
+  expect_error("engine");
+}
+
+TEST_F(BadCheckpoint, MissingPartIsRejected) {
+  good_.erase("loop");
+  write(good_);
+  expect_error("damaged checkpoint");
+}
+
+TEST(Checkpoint, IntervalShorterThanAStepIsAnError) {
+  RunOptions options;
+  options.checkpoint_every = 1e-4;  // the neural step is 1 ms
+  try {
+    run_scene(touch_scene("hls"), temp("short"), options);
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("--checkpoint-every"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Checkpoint, PathIsBesideTheOutputFolder) {
+  EXPECT_EQ(checkpoint_path("runs/a"), fs::path("runs/a.checkpoint"));
+  EXPECT_EQ(checkpoint_path("runs/a/"), fs::path("runs/a.checkpoint"));
+}
+
+}  // namespace
+}  // namespace lockworm::bridge
