@@ -23,4 +23,33 @@ foreach(q "6;10" "12;19")
                    -I${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt ${LOCKWORM_RTL_CORE_SOURCES})
   set_tests_properties(rtl_lint_v${vfrac}_k${kfrac} PROPERTIES LABELS "unit")
 endforeach()
+# The RTL engine as a cycle-accurate C++ model, verilated once here into
+# lockworm_rtl_model; every test and the program link it, so the model is
+# built once. --x-assign/--x-initial unique let +verilator+rand+reset choose
+# the value of every unreset bit, which the X-robustness tests rely on.
+# Verilator's generated code is not held to the project's warning flags.
+add_library(lockworm_rtl_model STATIC)
+verilate(lockworm_rtl_model
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt ${LOCKWORM_RTL_CORE_SOURCES}
+  TOP_MODULE lw_engine
+  PREFIX Vlw_engine
+  TRACE_FST
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  VERILATOR_ARGS -Wall --no-timing --x-assign unique --x-initial unique -O3)
+# The same engine at non-default fraction bits (V Q7.6, K Q1.10), for the
+# RTL-vs-HLS check away from the defaults: a second model in the same
+# library, so the Verilator runtime is compiled once.
+verilate(lockworm_rtl_model
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lint.vlt ${LOCKWORM_RTL_CORE_SOURCES}
+  TOP_MODULE lw_engine
+  PREFIX Vlw_engine_v6k10
+  TRACE_FST
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  VERILATOR_ARGS -Wall --no-timing --x-assign unique --x-initial unique -O3 -GVFrac=6 -GKFrac=10)
+if(LOCKWORM_SANITIZE)
+  # Verilator's bundled FST writer (gtkwave/fstapi.c) stores through
+  # unaligned pointers by design; that is not our code to fix.
+  target_compile_options(lockworm_rtl_model PRIVATE -fno-sanitize=alignment)
+endif()
+
 add_subdirectory(fpga)
