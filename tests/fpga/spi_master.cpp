@@ -2,6 +2,8 @@
 
 #include <verilated.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -47,7 +49,8 @@ bool Board::done_pin() const { return top_->done_o != 0; }
 bool Board::led_red_on() const { return top_->led_red_no == 0; }
 bool Board::led_green_on() const { return top_->led_green_no == 0; }
 
-SpiMaster::SpiMaster(Board& board, const SpiTiming& timing) : board_(board), timing_(timing), rng_(timing.seed) {
+SpiMaster::SpiMaster(Board& board, const SpiTiming& timing)
+    : board_(board), timing_(timing), rng_(timing.seed), flip_rng_(1) {
   if (timing.half_min < 2 || timing.half_max < timing.half_min)
     throw std::invalid_argument("SpiTiming: need 2 <= half_min <= half_max (SCK at most clk/4)");
 }
@@ -61,12 +64,39 @@ int SpiMaster::half() {
   return std::uniform_int_distribution<int>(timing_.half_min, timing_.half_max)(rng_);
 }
 
+void SpiMaster::set_flips(const BitFlips& flips) {
+  if (!(flips.mosi_rate >= 0.0 && flips.mosi_rate <= 1.0 && flips.miso_rate >= 0.0 && flips.miso_rate <= 1.0))
+    throw std::invalid_argument("BitFlips: rates must lie in [0, 1]");
+  flip_rng_.seed(flips.seed);
+  mosi_flip_ = std::bernoulli_distribution(flips.mosi_rate);
+  miso_flip_ = std::bernoulli_distribution(flips.miso_rate);
+  one_per_frame_ = flips.mosi_one_per_frame;
+}
+
+bool SpiMaster::flip(std::bernoulli_distribution& d) { return d.p() > 0.0 && d(flip_rng_); }
+
 std::vector<uint8_t> SpiMaster::transfer(std::span<const uint8_t> mosi) {
   return transfer_bits(mosi, mosi.size() * 8);
 }
 
 std::vector<uint8_t> SpiMaster::transfer_bits(std::span<const uint8_t> mosi, size_t bits) {
-  const auto bit_of = [&](size_t i) { return ((mosi[i / 8] >> (7 - i % 8)) & 1u) != 0; };
+  // The line's errors are drawn once per bit, MOSI before MISO, so a seed
+  // gives the same flips whatever the timing.
+  std::vector<bool> out(bits), in_flip(bits);
+  for (size_t i = 0; i < bits; ++i) {
+    const bool b = ((mosi[i / 8] >> (7 - i % 8)) & 1u) != 0;
+    const bool f = flip(mosi_flip_);
+    mosi_flips_ += f;
+    out[i] = b != f;
+    in_flip[i] = flip(miso_flip_);
+    miso_flips_ += in_flip[i];
+  }
+  if (one_per_frame_ && bits > 8) {
+    const size_t i = std::uniform_int_distribution<size_t>(0, (bits - 1) / 8 * 8 - 1)(flip_rng_);
+    out[i] = !out[i];
+    ++mosi_flips_;
+  }
+  const auto bit_of = [&](size_t i) { return static_cast<bool>(out[i]); };
   std::vector<uint8_t> miso((bits + 7) / 8, 0);
   board_.set_pins(false, false, bits > 0 && bit_of(0));
   wait(timing_.cs_setup);
@@ -78,7 +108,7 @@ std::vector<uint8_t> SpiMaster::transfer_bits(std::span<const uint8_t> mosi, siz
       wait(half());
     }
     board_.set_pins(false, true, bit_of(i));
-    if (board_.miso()) miso[i / 8] |= static_cast<uint8_t>(0x80u >> (i % 8));
+    if (board_.miso() != in_flip[i]) miso[i / 8] |= static_cast<uint8_t>(0x80u >> (i % 8));
     wait(half());
   }
   board_.set_pins(false, false, false);
@@ -89,22 +119,47 @@ std::vector<uint8_t> SpiMaster::transfer_bits(std::span<const uint8_t> mosi, siz
   return miso;
 }
 
+uint16_t crc16(std::span<const uint8_t> bytes, uint16_t crc) {
+  for (uint8_t byte : bytes) {
+    crc = static_cast<uint16_t>(crc ^ (uint16_t{byte} << 8));
+    for (int k = 0; k < 8; ++k) crc = static_cast<uint16_t>((crc & 0x8000u) ? (crc << 1) ^ 0x1021u : crc << 1);
+  }
+  return crc;
+}
+
 namespace {
-void put_header(std::vector<uint8_t>& f, uint8_t command, uint32_t addr) {
+void put_header(std::vector<uint8_t>& f, uint8_t command, uint32_t addr, int count) {
   f.push_back(command);
   f.push_back(static_cast<uint8_t>(addr >> 16));
   f.push_back(static_cast<uint8_t>(addr >> 8));
   f.push_back(static_cast<uint8_t>(addr));
+  f.push_back(static_cast<uint8_t>(count >> 8));
+  f.push_back(static_cast<uint8_t>(count));
 }
+void put_crc(std::vector<uint8_t>& f) {
+  const uint16_t c = crc16(f);
+  f.push_back(static_cast<uint8_t>(c >> 8));
+  f.push_back(static_cast<uint8_t>(c));
+}
+uint16_t be16(const std::vector<uint8_t>& b, size_t i) { return static_cast<uint16_t>((b[i] << 8) | b[i + 1]); }
 uint8_t command(bool read, bool half, bool fixed) {
   return static_cast<uint8_t>(cmd::kValid | (read ? cmd::kRead : 0) | (fixed ? cmd::kFixed : 0) |
                               (half ? cmd::kHalf : 0));
+}
+std::string hex(uint32_t v, int digits) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%0*X", digits, v);
+  return buf;
+}
+std::string describe(const char* what, uint32_t addr, size_t words, bool half, bool fixed) {
+  return std::string("SPI link: ") + what + (half ? "16" : "32") + " of " + std::to_string(words) + " word" +
+         (words == 1 ? "" : "s") + (fixed ? " at fixed address " : " at address ") + hex(addr, 6);
 }
 }  // namespace
 
 std::vector<uint8_t> SpiLink::write_frame(uint32_t addr, std::span<const uint32_t> words, bool half, bool fixed) {
   std::vector<uint8_t> f;
-  put_header(f, command(false, half, fixed), addr);
+  put_header(f, command(false, half, fixed), addr, static_cast<int>(words.size()));
   for (uint32_t w : words) {
     if (!half) {
       f.push_back(static_cast<uint8_t>(w >> 24));
@@ -113,46 +168,114 @@ std::vector<uint8_t> SpiLink::write_frame(uint32_t addr, std::span<const uint32_
     f.push_back(static_cast<uint8_t>(w >> 8));
     f.push_back(static_cast<uint8_t>(w));
   }
+  put_crc(f);
+  f.push_back(0);  // the slave's ack goes out on MISO
   return f;
 }
 
 std::vector<uint8_t> SpiLink::read_frame(uint32_t addr, int count, bool half, bool fixed, int extra_words) {
   std::vector<uint8_t> f;
-  put_header(f, command(true, half, fixed), addr);
-  f.push_back(static_cast<uint8_t>(count >> 8));
-  f.push_back(static_cast<uint8_t>(count));
-  f.push_back(0);  // dummy: the slave fetches the first word
-  f.resize(f.size() + static_cast<size_t>(count + extra_words) * (half ? 2 : 4), 0);
+  put_header(f, command(true, half, fixed), addr, count);
+  put_crc(f);
+  f.push_back(0);  // the ack on MISO while the slave fetches the first word
+  f.resize(f.size() + static_cast<size_t>(count + extra_words) * (half ? 2 : 4) + 2, 0);
   return f;
 }
 
 uint8_t SpiLink::poll() {
-  const uint8_t nop = cmd::kNop;
-  status_ = master_.transfer(std::span(&nop, 1))[0];
-  return status_;
+  const std::vector<uint8_t> nop(frame::kPollBytes, cmd::kNop);
+  for (int attempt = 1;; ++attempt) {
+    const auto miso = master_.transfer(nop);
+    if ((miso[0] & status::kTagMask) == status::kTag && crc16(std::span(miso).first(2)) == be16(miso, 2)) {
+      status_ = miso[0];
+      seq_ = miso[1];
+      return status_;
+    }
+    if (attempt == max_attempts_)
+      throw LinkError("SPI link: no-op (status poll) corrupted on all " + std::to_string(attempt) +
+                      " attempts (last reply " + hex(miso[0], 2) + " " + hex(miso[1], 2) + ", CRC " +
+                      hex(be16(miso, 2), 4) + ")");
+    ++retries_;
+  }
 }
 
-void SpiLink::write32(uint32_t addr, std::span<const uint32_t> words, bool fixed) {
-  status_ = master_.transfer(write_frame(addr, words, false, fixed))[0];
+// The slave counts the write frames it applies (the second byte of a
+// no-op's reply). When a write's ack is lost on MISO, that count says
+// whether the write went in, so a write is never applied twice (writing
+// CTRL twice would start two steps).
+void SpiLink::write_burst(uint32_t addr, std::span<const uint32_t> words, bool half, bool fixed) {
+  const auto f = write_frame(addr, words, half, fixed);
+  if (!seq_) poll();
+  std::string last;
+  for (int attempt = 1; attempt <= max_attempts_; ++attempt) {
+    if (attempt > 1) ++retries_;
+    const uint8_t before = *seq_;
+    const auto miso = master_.transfer(f);
+    master_.idle(frame::commit_clocks(static_cast<int>(words.size())));
+    status_ = miso[0];
+    const uint8_t ack = miso.back();
+    if (ack == frame::kAckOk) {
+      seq_ = static_cast<uint8_t>(before + 1);
+      return;
+    }
+    if (ack == frame::kAckBad) {
+      last = "refused (CRC)";
+      continue;
+    }
+    try {
+      poll();
+    } catch (const LinkError& e) {
+      throw LinkError(describe("write", addr, words.size(), half, fixed) + ": attempt " + std::to_string(attempt) +
+                      " of " + std::to_string(max_attempts_) + " lost its ack, and then " + e.what());
+    }
+    if (*seq_ == static_cast<uint8_t>(before + 1)) return;
+    if (*seq_ != before)
+      throw LinkError(describe("write", addr, words.size(), half, fixed) + ": the slave's write counter went from " +
+                      std::to_string(before) + " to " + std::to_string(*seq_));
+    last = "ack lost (" + hex(ack, 2) + "), not applied";
+  }
+  throw LinkError(describe("write", addr, words.size(), half, fixed) + " failed on all " +
+                  std::to_string(max_attempts_) + " attempts (last: " + last + ")");
 }
 
-void SpiLink::write16(uint32_t addr, std::span<const uint32_t> words, bool fixed) {
-  status_ = master_.transfer(write_frame(addr, words, true, fixed))[0];
+void SpiLink::write(uint32_t addr, std::span<const uint32_t> words, bool half, bool fixed) {
+  for (size_t i = 0; i < words.size(); i += frame::kMaxBurst) {
+    const size_t n = std::min(words.size() - i, static_cast<size_t>(frame::kMaxBurst));
+    write_burst(fixed ? addr : addr + static_cast<uint32_t>(i), words.subspan(i, n), half, fixed);
+  }
 }
+
+void SpiLink::write32(uint32_t addr, std::span<const uint32_t> words, bool fixed) { write(addr, words, false, fixed); }
+void SpiLink::write16(uint32_t addr, std::span<const uint32_t> words, bool fixed) { write(addr, words, true, fixed); }
 
 std::vector<uint32_t> SpiLink::read(uint32_t addr, int count, bool half, bool fixed) {
-  constexpr int kMaxCount = 0xFFFF;
+  // Bursts of kMaxBurst words keep every MISO frame short enough for the
+  // CRC's Hamming distance of 4 (rtl/fpga/README.md).
   std::vector<uint32_t> out;
   out.reserve(static_cast<size_t>(count));
+  const size_t size = half ? 2 : 4;
   while (count > 0) {
-    const int n = count < kMaxCount ? count : kMaxCount;
-    const auto miso = master_.transfer(read_frame(addr, n, half, fixed));
-    status_ = miso[0];
-    const size_t size = half ? 2 : 4;
-    for (int i = 0; i < n; ++i) {
-      uint32_t w = 0;
-      for (size_t b = 0; b < size; ++b) w = (w << 8) | miso[7 + static_cast<size_t>(i) * size + b];
-      out.push_back(w);
+    const int n = std::min(count, frame::kMaxBurst);
+    const auto f = read_frame(addr, n, half, fixed);
+    const size_t end = frame::kReadData + static_cast<size_t>(n) * size;
+    std::string last;
+    for (int attempt = 1;; ++attempt) {
+      const auto miso = master_.transfer(f);
+      const uint16_t want = crc16(std::span(miso).first(end));
+      if (miso[frame::kReadAck] == frame::kAckOk && want == be16(miso, end)) {
+        status_ = miso[0];
+        for (int i = 0; i < n; ++i) {
+          uint32_t w = 0;
+          for (size_t b = 0; b < size; ++b) w = (w << 8) | miso[frame::kReadData + static_cast<size_t>(i) * size + b];
+          out.push_back(w);
+        }
+        break;
+      }
+      if (attempt == max_attempts_)
+        throw LinkError(describe("read", addr, static_cast<size_t>(n), half, fixed) + " failed on all " +
+                        std::to_string(attempt) + " attempts (last: ack " + hex(miso[frame::kReadAck], 2) + ", CRC " +
+                        hex(be16(miso, end), 4) + " where the bytes give " + hex(want, 4) + ")");
+      ++retries_;
     }
     count -= n;
     if (!fixed) addr += static_cast<uint32_t>(n);

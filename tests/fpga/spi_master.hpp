@@ -6,8 +6,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -56,6 +59,18 @@ struct SpiTiming {
   uint32_t seed = 1;
 };
 
+// A noisy line for the fault-injection tests: each bit driven on MOSI and
+// each bit sampled from MISO is inverted with its own probability, from a
+// seeded generator (the same seed gives the same flips).
+struct BitFlips {
+  double mosi_rate = 0.0;
+  double miso_rate = 0.0;
+  uint32_t seed = 1;
+  // Also one MOSI bit in every transfer, anywhere but its last byte (a
+  // write's ack slot), so that no write frame gets through intact.
+  bool mosi_one_per_frame = false;
+};
+
 class SpiMaster {
  public:
   explicit SpiMaster(Board& board, const SpiTiming& timing = {});
@@ -65,16 +80,31 @@ class SpiMaster {
   // Transfers only `bits` bits of `mosi` (to cut a transaction short).
   std::vector<uint8_t> transfer_bits(std::span<const uint8_t> mosi, size_t bits);
   uint64_t bits_sent() const { return bits_; }
+  // Holds CS high this many more system clocks.
+  void idle(int clocks) { wait(clocks); }
+
+  void set_flips(const BitFlips& flips);
+  uint64_t mosi_flips() const { return mosi_flips_; }
+  uint64_t miso_flips() const { return miso_flips_; }
 
  private:
   void wait(int clocks);
   int half();
+  bool flip(std::bernoulli_distribution& d);
 
   Board& board_;
   SpiTiming timing_;
   std::mt19937 rng_;
   uint64_t bits_ = 0;
+  std::mt19937 flip_rng_;
+  std::bernoulli_distribution mosi_flip_{0.0}, miso_flip_{0.0};
+  bool one_per_frame_ = false;
+  uint64_t mosi_flips_ = 0, miso_flips_ = 0;
 };
+
+// CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, MSB first, no final xor),
+// the link's frame check; "123456789" gives 0x29B1.
+uint16_t crc16(std::span<const uint8_t> bytes, uint16_t crc = 0xFFFF);
 
 // The link protocol (rtl/fpga/README.md).
 namespace cmd {
@@ -88,15 +118,36 @@ namespace status {
 inline constexpr uint8_t kTagMask = 0xF0;
 inline constexpr uint8_t kTag = 0xA0;
 inline constexpr uint8_t kLinkError = 0x08;  // the previous transaction was malformed
+inline constexpr uint8_t kCrcError = 0x04;   // the previous transaction failed its CRC (refused)
 inline constexpr uint8_t kDone = 0x02;
 inline constexpr uint8_t kBusy = 0x01;
 }  // namespace status
+namespace frame {
+inline constexpr uint8_t kAckOk = 0x3C;   // a write's CRC (a read's header CRC) checked
+inline constexpr uint8_t kAckBad = 0xC3;  // it did not: the frame is refused
+inline constexpr int kMaxBurst = 64;      // words per write frame (the slave's buffer)
+inline constexpr size_t kReadAck = 8;     // MISO index of a read's ack byte
+inline constexpr size_t kReadData = 9;    // MISO index of its first data byte
+inline constexpr size_t kPollBytes = 4;   // no-op, then status, write counter, CRC
+// CS high after a write frame of n words, in system clocks, while the slave
+// replays the words into the engine.
+inline constexpr int commit_clocks(int n) { return n + 8; }
+}  // namespace frame
+
+// The link stayed broken: the message names the transaction and how many
+// times it was tried.
+class LinkError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class SpiLink {
  public:
-  explicit SpiLink(SpiMaster& master) : master_(master) {}
+  // A refused or corrupted frame is sent again, up to `max_attempts` times in
+  // all; then LinkError.
+  explicit SpiLink(SpiMaster& master, int max_attempts = 8) : master_(master), max_attempts_(max_attempts) {}
 
-  uint8_t poll();  // a one-byte no-op: just the status byte
+  uint8_t poll();  // a checked no-op: the status byte
   void write32(uint32_t addr, std::span<const uint32_t> words, bool fixed = false);
   void write16(uint32_t addr, std::span<const uint32_t> words, bool fixed = false);  // low halves
   std::vector<uint32_t> read32(uint32_t addr, int count, bool fixed = false);
@@ -106,14 +157,23 @@ class SpiLink {
 
   uint8_t last_status() const { return status_; }  // from the last transaction
   SpiMaster& master() { return master_; }
+  uint64_t retries() const { return retries_; }  // frames sent again
+  uint8_t write_counter() const { return seq_.value_or(0); }  // the slave's, as last seen
 
+  // Whole frames as the slave expects them, CRC and ack slot included; at
+  // most kMaxBurst words for a write.
   static std::vector<uint8_t> write_frame(uint32_t addr, std::span<const uint32_t> words, bool half, bool fixed);
   static std::vector<uint8_t> read_frame(uint32_t addr, int count, bool half, bool fixed, int extra_words = 0);
 
  private:
+  void write(uint32_t addr, std::span<const uint32_t> words, bool half, bool fixed);
+  void write_burst(uint32_t addr, std::span<const uint32_t> words, bool half, bool fixed);
   std::vector<uint32_t> read(uint32_t addr, int count, bool half, bool fixed);
   SpiMaster& master_;
+  int max_attempts_;
   uint8_t status_ = 0;
+  std::optional<uint8_t> seq_;  // the slave's count of applied writes
+  uint64_t retries_ = 0;
 };
 
 // hls::HostPort over the link: single-word transactions, and a step that

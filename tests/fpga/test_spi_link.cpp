@@ -274,10 +274,11 @@ TEST(SpiLink, ProtocolEdgesTouchNothingAndAreReported) {
   master.transfer(nop);
   EXPECT_EQ(link.poll(), status::kTag);
 
-  // A write that stops inside its word drops that word.
+  // A write that stops inside its word drops that word (the word is bytes
+  // 6 to 9 of the frame, after the command, address and count).
   const uint32_t word = 0x2222u;
   auto frame = SpiLink::write_frame(sig, std::span(&word, 1), false, false);
-  master.transfer_bits(frame, frame.size() * 8 - 3);
+  master.transfer_bits(frame, 10 * 8 - 3);
   EXPECT_EQ(link.poll(), status::kTag | status::kLinkError);
   EXPECT_EQ(port.read(sig), 0x1111u);
 
@@ -299,18 +300,22 @@ TEST(SpiLink, ProtocolEdgesTouchNothingAndAreReported) {
   const auto polled = link.read32(kStatus, 3, /*fixed=*/true);
   EXPECT_EQ(polled, std::vector<uint32_t>(3, 0u));
 
-  // Burst ending at the last register, then clocked two words further: those
-  // read as zero and no access beyond the count reaches the engine.
+  // Burst ending at the last register, then clocked two words further: after
+  // the burst's CRC those read as zero and no access beyond the count
+  // reaches the engine.
   const uint32_t last = address(hls::kRegionReg, hls::kRegMaxMuscles);
   const auto miso = master.transfer(SpiLink::read_frame(last - 1, 2, false, false, /*extra_words=*/2));
   const auto word_at = [&](size_t k) {
-    return (uint32_t{miso[7 + 4 * k]} << 24) | (uint32_t{miso[8 + 4 * k]} << 16) | (uint32_t{miso[9 + 4 * k]} << 8) |
-           miso[10 + 4 * k];
+    const size_t i = frame::kReadData + 4 * k;
+    return (uint32_t{miso[i]} << 24) | (uint32_t{miso[i + 1]} << 16) | (uint32_t{miso[i + 2]} << 8) | miso[i + 3];
   };
+  EXPECT_EQ(miso[frame::kReadAck], frame::kAckOk);
   EXPECT_EQ(word_at(0), static_cast<uint32_t>(hls::kMaxEntries));
   EXPECT_EQ(word_at(1), static_cast<uint32_t>(hls::kMaxMuscles));
-  EXPECT_EQ(word_at(2), 0u);
-  EXPECT_EQ(word_at(3), 0u);
+  const size_t crc_at = frame::kReadData + 8;
+  EXPECT_EQ((miso[crc_at] << 8) | miso[crc_at + 1], crc16(std::span(miso).first(crc_at)));
+  ASSERT_EQ(miso.size(), crc_at + 2 + 8);
+  for (size_t i = crc_at + 2; i < miso.size(); ++i) EXPECT_EQ(miso[i], 0) << "MISO byte " << i;
   EXPECT_EQ(link.poll(), status::kTag) << "reading past the count is allowed";
   EXPECT_EQ(port.read(last), static_cast<uint32_t>(hls::kMaxMuscles));  // a one-word burst at the end
   EXPECT_EQ(port.read(kStatus), 0u) << "no read beyond the burst reached the engine";
