@@ -324,5 +324,264 @@ TEST(SpiLink, ProtocolEdgesTouchNothingAndAreReported) {
   EXPECT_EQ(port.read(kStatus), hls::kStatusAccessError);
 }
 
+
+// ---- the frame check (CRC-16/CCITT-FALSE on every frame) ----
+
+// One board with the default timing, its link and the host port over it.
+class LinkRig : public ::testing::Test {
+ protected:
+  Board board;
+  SpiMaster master{board};
+  SpiLink link{master};
+  SpiHostPort port{link};
+};
+class SpiLinkCrc : public LinkRig {};
+class SpiLinkFaults : public LinkRig {};
+
+// The published check value of the catalogue of parametrised CRCs
+// (reveng.sourceforge.io, CRC-16/IBM-3740 alias CCITT-FALSE), and the
+// property the slave relies on: a stream followed by its own CRC leaves zero.
+TEST(SpiLinkCrcCheck, MatchesPublishedCheckValue) {
+  const std::string check = "123456789";
+  const std::vector<uint8_t> bytes(check.begin(), check.end());
+  EXPECT_EQ(crc16(bytes), 0x29B1);
+  EXPECT_EQ(crc16({}), 0xFFFF);
+  std::vector<uint8_t> with = bytes;
+  with.push_back(0x29);
+  with.push_back(0xB1);
+  EXPECT_EQ(crc16(with), 0x0000);
+}
+
+std::vector<uint8_t> flipped(std::vector<uint8_t> f, size_t bit) {
+  f[bit / 8] ^= static_cast<uint8_t>(0x80u >> (bit % 8));
+  return f;
+}
+
+uint32_t be32(const std::vector<uint8_t>& b, size_t i) {
+  return (uint32_t{b[i]} << 24) | (uint32_t{b[i + 1]} << 16) | (uint32_t{b[i + 2]} << 8) | b[i + 3];
+}
+
+// The RTL's CRC against the C++ one on random frames, as raw bytes: the
+// slave acks every frame whose CRC the C++ computed and refuses the same
+// frame with any one bit of that CRC changed; the CRC the slave sends after
+// a read equals the C++ CRC of the bytes received before it.
+TEST_F(SpiLinkCrc, RtlAgreesWithCppOnRandomFrames) {
+  std::mt19937 rng(4242);
+  const auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  int refused = 0, acked = 0, reads = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const bool half = pick(0, 1) == 1;
+    const int n = pick(1, frame::kMaxBurst);
+    const uint32_t base = address(hls::kRegionEntry, static_cast<uint32_t>(pick(0, hls::kMaxEntries - frame::kMaxBurst)));
+    std::vector<uint32_t> words;
+    for (int k = 0; k < n; ++k) words.push_back(static_cast<uint32_t>(rng()) & (half ? 0xFFFFu : 0xFFFFFFFFu));
+    const auto f = SpiLink::write_frame(base, words, half, false);
+    const size_t crc_bit0 = (f.size() - 3) * 8;
+    if (trial % 4 == 0) {
+      for (size_t b = 0; b < 16; ++b) {
+        const auto miso = master.transfer(flipped(f, crc_bit0 + b));
+        ASSERT_EQ(miso.back(), frame::kAckBad) << "trial " << trial << ", CRC bit " << b;
+        ++refused;
+      }
+    }
+    const auto miso = master.transfer(f);
+    master.idle(frame::commit_clocks(n));
+    ASSERT_EQ(miso.back(), frame::kAckOk) << "trial " << trial << ": " << n << (half ? " 16-bit" : " 32-bit") << " words";
+    ++acked;
+    // Read back raw, 32-bit, and check the slave's MISO CRC.
+    const auto r = master.transfer(SpiLink::read_frame(base, n, false, false));
+    ASSERT_EQ(r[frame::kReadAck], frame::kAckOk);
+    const size_t end = frame::kReadData + 4 * static_cast<size_t>(n);
+    ASSERT_EQ((r[end] << 8) | r[end + 1], crc16(std::span(r).first(end))) << "trial " << trial;
+    ++reads;
+    for (int k = 0; k < n; ++k) ASSERT_EQ(be32(r, frame::kReadData + 4 * static_cast<size_t>(k)), words[static_cast<size_t>(k)]);
+  }
+  EXPECT_EQ(link.poll() & status::kCrcError, 0) << "the last frame was a good read";
+  std::printf("[ crc ] %d frames acked, %d with a wrong CRC refused, %d read CRCs checked\n", acked, refused, reads);
+}
+
+// Every single-bit error in the checked part of a write frame (command,
+// address, count, data, CRC; the ack byte's MOSI is not looked at) is
+// refused: the slave's count of applied writes does not move, the next
+// status byte flags the frame, and reading back shows the old words both at
+// the target and where the corrupted address would have put them.
+TEST_F(SpiLinkFaults, CorruptedWriteIsRefusedAndNeverReachesMemory) {
+  const uint32_t base = address(hls::kRegionEntry, 0x155);
+  const std::vector<uint32_t> old = {0x01020304u, 0x05060708u};
+  const std::vector<uint32_t> neu = {0xCAFEF00Du, 0x8BADF00Du};
+  link.write32(base, old);
+  link.poll();
+  const uint8_t seq = link.write_counter();
+  const auto f = SpiLink::write_frame(base, neu, false, false);
+  for (size_t bit = 0; bit < (f.size() - 1) * 8; ++bit) {
+    const auto bad = flipped(f, bit);
+    const auto miso = master.transfer(bad);
+    master.idle(frame::commit_clocks(2));
+    EXPECT_NE(miso.back(), frame::kAckOk) << "bit " << bit;
+    const uint8_t s = link.poll();
+    // A command byte turned into the no-op makes the rest don't-care bytes.
+    if (bad[0] != cmd::kNop) {
+      ASSERT_NE(s & (status::kCrcError | status::kLinkError), 0) << "bit " << bit << ": status " << int{s};
+    }
+    ASSERT_EQ(link.write_counter(), seq) << "bit " << bit << ": a write was applied";
+    ASSERT_EQ(link.read32(base, 2), old) << "bit " << bit;
+    if (bit >= 8 && bit < 32) {
+      // An address bit: where the frame would have written.
+      const uint32_t a = (uint32_t{bad[1]} << 16) | (uint32_t{bad[2]} << 8) | bad[3];
+      if (a < (1u << 18)) {
+        const auto there = link.read32(a, 2);
+        EXPECT_NE(there, neu) << "bit " << bit << " wrote to 0x" << std::hex << a;
+      }
+    }
+  }
+  // The same frame unharmed goes in.
+  master.transfer(f);
+  master.idle(frame::commit_clocks(2));
+  EXPECT_EQ(link.poll() & (status::kCrcError | status::kLinkError), 0);
+  EXPECT_EQ(link.write_counter(), static_cast<uint8_t>(seq + 1));
+  EXPECT_EQ(link.read32(base, 2), neu);
+}
+
+// A write is applied only when CS rises right after its ack byte: a frame
+// cut inside its CRC or ack, one with a byte too many (what a corrupted,
+// smaller count looks like to the slave) and counts out of range are
+// refused and flagged as malformed.
+TEST_F(SpiLinkFaults, WriteFramesOfTheWrongLengthAreRefused) {
+  const uint32_t sig = address(hls::kRegionSigmoid, 9);
+  port.write(sig, 0x1111u);
+  link.poll();
+  const uint8_t seq = link.write_counter();
+  const uint32_t word = 0x2222u;
+  auto f = SpiLink::write_frame(sig, std::span(&word, 1), true, false);
+  const auto expect_refused = [&](const char* what) {
+    master.idle(frame::commit_clocks(1));
+    EXPECT_EQ(link.poll(), status::kTag | status::kLinkError) << what;
+    EXPECT_EQ(link.write_counter(), seq) << what;
+    EXPECT_EQ(port.read(sig), 0x1111u) << what;
+  };
+  master.transfer_bits(f, (f.size() - 2) * 8 - 5);
+  expect_refused("cut inside the CRC");
+  master.transfer_bits(f, f.size() * 8 - 3);
+  expect_refused("cut inside the ack byte");
+  auto longer = f;
+  longer.push_back(0);
+  master.transfer(longer);
+  expect_refused("one byte too many");
+  master.transfer_bits(longer, f.size() * 8 + 1);
+  expect_refused("one bit too many");
+  std::vector<uint32_t> many(frame::kMaxBurst + 1, 0x3333u);
+  f = SpiLink::write_frame(sig, many, true, false);
+  master.transfer(f);
+  expect_refused("more words than the buffer holds");
+  f = SpiLink::write_frame(sig, {}, true, false);
+  master.transfer(f);
+  expect_refused("no words");
+}
+
+// Configures the engine over a link whose lines flip bits (or not), checks
+// every word it reads back against the model, then runs closed-loop steps
+// and records what the host sees.
+struct LoopTrace {
+  std::vector<std::vector<uint32_t>> v, theta;
+  std::vector<uint32_t> cycles;
+  uint64_t retries = 0, mosi_flips = 0, miso_flips = 0, bits = 0;
+};
+
+LoopTrace run_loop(uint32_t seed, const BitFlips* flips, int steps) {
+  const int neurons = 12, muscles = 5;
+  Image im = random_image(seed, neurons, muscles, 6);
+  const Writes writes = hls::configuration_writes(*im.config, *im.state);
+  hls::HlsHostPort model;
+  for (const auto& [a, d] : writes) model.write(a, d);
+  Board board(0, static_cast<int>(seed));
+  SpiMaster master(board, SpiTiming{2, 3, 2, 2, 2, seed});
+  if (flips) master.set_flips(*flips);
+  SpiLink link(master);
+  SpiHostPort port(link);
+  LoopTrace t;
+  link.write_all(writes);
+  expect_readback(link, model, writes);
+  std::mt19937 rng(seed * 7919u);
+  for (int step = 0; step < steps; ++step) {
+    std::vector<uint32_t> in;
+    for (int k = 0; k < neurons; ++k)
+      in.push_back(static_cast<uint16_t>(q(std::uniform_real_distribution<double>(-5, 40)(rng), 8)));
+    link.write16(address(hls::kRegionIExt, 0), in);
+    for (int k = 0; k < neurons; ++k) model.write(address(hls::kRegionIExt, static_cast<uint32_t>(k)), in[static_cast<size_t>(k)]);
+    t.cycles.push_back(port.step());
+    EXPECT_EQ(t.cycles.back(), model.step()) << "step " << step;
+    t.v.push_back(link.read32(address(hls::kRegionV, 0), neurons));
+    t.theta.push_back(link.read16(address(hls::kRegionTheta, 0), muscles));
+    for (int i = 0; i < neurons; ++i)
+      EXPECT_EQ(t.v.back()[static_cast<size_t>(i)], model.read(address(hls::kRegionV, static_cast<uint32_t>(i))))
+          << "V[" << i << "] after step " << step;
+    for (int m = 0; m < muscles; ++m)
+      EXPECT_EQ(t.theta.back()[static_cast<size_t>(m)], model.read(address(hls::kRegionTheta, static_cast<uint32_t>(m))))
+          << "theta[" << m << "] after step " << step;
+  }
+  EXPECT_EQ(port.read(address(hls::kRegionReg, hls::kRegSteps)), static_cast<uint32_t>(steps)) << "no step ran twice";
+  t.retries = link.retries();
+  t.mosi_flips = master.mosi_flips();
+  t.miso_flips = master.miso_flips();
+  t.bits = master.bits_sent();
+  return t;
+}
+
+// Bit errors on both lines, at rates that corrupt a good share of the
+// frames: with the retries, configuration and steps are bit-exact with the
+// same run over a clean link (and with the model).
+TEST_F(SpiLinkFaults, RetriesMakeConfigureAndStepBitExact) {
+  const LoopTrace clean = run_loop(11, nullptr, 6);
+  ASSERT_EQ(clean.retries, 0u);
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    const BitFlips flips{2e-4, 2e-4, seed};
+    const LoopTrace noisy = run_loop(11, &flips, 6);
+    EXPECT_GT(noisy.mosi_flips, 0u);
+    EXPECT_GT(noisy.miso_flips, 0u);
+    EXPECT_GT(noisy.retries, 0u) << "seed " << seed << ": the flips should have cost retries";
+    EXPECT_EQ(noisy.cycles, clean.cycles) << "seed " << seed;
+    EXPECT_EQ(noisy.v, clean.v) << "seed " << seed;
+    EXPECT_EQ(noisy.theta, clean.theta) << "seed " << seed;
+    std::printf("[ crc ] flips seed %u: %llu MOSI and %llu MISO bits flipped, %llu frames sent again, %llu SPI bits "
+                "(clean %llu)\n",
+                seed, static_cast<unsigned long long>(noisy.mosi_flips), static_cast<unsigned long long>(noisy.miso_flips),
+                static_cast<unsigned long long>(noisy.retries), static_cast<unsigned long long>(noisy.bits),
+                static_cast<unsigned long long>(clean.bits));
+  }
+}
+
+// A link that corrupts every frame (one MOSI bit in each, or noise on
+// MISO): the host gives up after its attempts with an error naming the
+// transaction, its address and the attempt count, and nothing of the
+// refused write reached the engine.
+TEST_F(SpiLinkFaults, BrokenLinkEndsWithClearError) {
+  const uint32_t a = address(hls::kRegionVOn, 3);
+  port.write(a, 0x0123u);
+  link.poll();
+  const uint8_t seq = link.write_counter();
+
+  // Runs `transaction` over the broken line; it must end in LinkError whose
+  // message names the transaction and the attempts made.
+  const auto expect_link_error = [](const char* line, const std::string& names, const auto& transaction) {
+    try {
+      transaction();
+      ADD_FAILURE() << "a transaction over a broken " << line << " line went through";
+    } catch (const LinkError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(names), std::string::npos) << m;
+      EXPECT_NE(m.find("failed on all 8 attempts"), std::string::npos) << m;
+      std::printf("[ crc ] %s broken: %s\n", line, m.c_str());
+    }
+  };
+  master.set_flips(BitFlips{0.0, 0.0, 7, /*mosi_one_per_frame=*/true});
+  expect_link_error("MOSI", "write32 of 1 word at address 0x01C003", [&] { port.write(a, 0x4567u); });
+  master.set_flips(BitFlips{0.0, 0.2, 8});
+  expect_link_error("MISO", "read16 of 4 words at address 0x02C000",
+                    [&] { (void)link.read16(address(hls::kRegionTheta, 0), 4); });
+  master.set_flips(BitFlips{});
+  link.poll();
+  EXPECT_EQ(link.write_counter(), seq) << "no attempt of the write was applied";
+  EXPECT_EQ(port.read(a), 0x0123u);
+}
 }  // namespace
 }  // namespace lockworm::fpga
