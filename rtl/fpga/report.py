@@ -116,16 +116,22 @@ def critical_path(pnr):
 
 def spi_budget(clock_mhz, neurons_in, muscles, compute_cycles):
     sck_mhz = clock_mhz / 4.0  # the slave's limit, SCK <= clk/4
-    write_single = 4 + 2       # command + 3 address bytes + one 16-bit word
-    start = 4 + 2
-    poll = 1
-    theta = 4 + 2 + 1 + 2 * muscles  # header, count, dummy, 16-bit words
+    # Frames with their CRC (rtl/fpga/README.md): a write is command, 3
+    # address bytes, 2 count bytes, the words, 2 CRC bytes and the ack byte;
+    # a read adds a 2-byte header CRC, the ack byte and the 2-byte MISO CRC;
+    # a no-op is 4 bytes (status, write counter, CRC).
+    write_overhead = 6 + 2 + 1
+    write_single = write_overhead + 2   # one 16-bit word
+    start = write_overhead + 2
+    poll = 4
+    theta = 6 + 2 + 1 + 2 * muscles + 2
     scattered = neurons_in * write_single + start + poll + theta
-    burst = 4 + 2 * neurons_in + start + poll + theta
+    burst = write_overhead + 2 * neurons_in + start + poll + theta
     # CS setup, hold and the high time between transactions: about two SCK
-    # periods per transaction.
-    gaps_scattered = 2 * (neurons_in + 3)
-    gaps_burst = 2 * 4
+    # periods per transaction; after a write of n words CS stays high n + 8
+    # system clocks while the slave applies them.
+    gaps_scattered = 2 * (neurons_in + 3) + neurons_in * (1 + 8) / 4.0 + (1 + 8) / 4.0
+    gaps_burst = 2 * 4 + (neurons_in + 8) / 4.0 + (1 + 8) / 4.0
 
     def us(nbytes, gaps):
         return (8 * nbytes + gaps) / sck_mhz
