@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/backend.hpp"
+#include "engine/backend_names.hpp"
 #include "engine/rtl_host_port.hpp"
 
 namespace lockworm::engine {
@@ -25,10 +26,6 @@ std::unique_ptr<NeuralBackend> make_backend(const std::string& name, const neura
 std::unique_ptr<NeuralBackend> make_backend(const std::string& name, const neural::Network& network, double dt_s,
                                             const hls::Formats& formats, const RtlOptions& rtl = {});
 
-// Why `name` cannot run at `formats`, or "" when it can: the check
-// make_backend makes, for callers that report it in their own terms (the
-// scene loader names the key).
-std::string formats_error(const std::string& name, const hls::Formats& formats);
 
 // The Verilator model behind an rtl backend (tracing, fault injection), or
 // nullptr for the other backends.

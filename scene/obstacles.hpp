@@ -8,8 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scene/scene.hpp"
+#include "physics/body.hpp"
 #include "physics/obstacles.hpp"
+#include "physics/params.hpp"
+#include "scene/reader.hpp"
 
 namespace lockworm::scene {
 
@@ -22,7 +24,8 @@ std::vector<physics::Obstacle> parse_obstacles(const nlohmann::json* value, cons
 // SceneError naming the first obstacle that a node of the worm's starting
 // pose lies inside (a body starting inside a pillar would be pushed out with
 // an arbitrary impulse on the first step).
-void check_start_clear_of_obstacles(const Scene& scene);
+void check_start_clear_of_obstacles(const physics::ModelParams& params, const physics::Pose& pose,
+                                    const std::string& file);
 
 // `lockworm check --explain`: one "pillars: ..." and one "walls: ..." line.
 std::vector<std::string> explain_obstacles(const physics::ModelParams& params);

@@ -9,8 +9,9 @@
 #include <sstream>
 #include <vector>
 
-#include "engine/factory.hpp"
+#include "engine/backend_names.hpp"
 #include "scene/obstacles.hpp"
+#include "scene/reader.hpp"
 
 namespace lockworm::scene {
 
@@ -19,171 +20,6 @@ using stimuli::TouchStimulus;
 namespace {
 
 using nlohmann::json;
-
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
-
-// Reads one JSON object, remembers which keys were used and rejects the rest.
-// Every value read is also written to `resolved`, so the resolved scene holds
-// each default that applied.
-class Reader {
- public:
-  Reader(const json& object, std::string path, std::string file, json& resolved)
-      : object_(object), path_(std::move(path)), file_(std::move(file)), resolved_(resolved) {
-    if (!object_.is_object()) fail(path_.empty() ? "the document" : path_, "must be a JSON object");
-    resolved_ = json::object();
-  }
-
-  [[noreturn]] void fail(const std::string& key_path, const std::string& why) const {
-    throw SceneError(file_ + ": " + key_path + ": " + why);
-  }
-
-  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  const json* find(const std::string& key) {
-    used_.insert(key);
-    const auto it = object_.find(key);
-    return it == object_.end() ? nullptr : &*it;
-  }
-
-  double number(const std::string& key, double fallback, double lo, double hi, const std::string& allowed) {
-    double value = fallback;
-    if (const json* v = find(key)) {
-      if (!v->is_number()) fail(key_path(key), "must be a number; allowed: " + allowed);
-      value = v->get<double>();
-      if (!std::isfinite(value) || value < lo || value > hi)
-        fail(key_path(key), to_text(value) + " is out of range; allowed: " + allowed);
-    }
-    resolved_[key] = value;
-    return value;
-  }
-
-  int integer(const std::string& key, int fallback, int lo, int hi) {
-    int value = fallback;
-    const std::string allowed = "an integer " + std::to_string(lo) + ".." + std::to_string(hi);
-    if (const json* v = find(key)) {
-      if (!v->is_number_integer()) fail(key_path(key), "must be " + allowed);
-      const auto raw = v->get<long long>();
-      if (raw < lo || raw > hi) fail(key_path(key), std::to_string(raw) + " is out of range; allowed: " + allowed);
-      value = static_cast<int>(raw);
-    }
-    resolved_[key] = value;
-    return value;
-  }
-
-  bool boolean(const std::string& key, bool fallback) {
-    bool value = fallback;
-    if (const json* v = find(key)) {
-      if (!v->is_boolean()) fail(key_path(key), "must be true or false");
-      value = v->get<bool>();
-    }
-    resolved_[key] = value;
-    return value;
-  }
-
-  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed) {
-    std::string value = fallback;
-    if (const json* v = find(key)) {
-      if (!v->is_string()) fail(key_path(key), "must be a string; allowed: " + join(allowed));
-      value = v->get<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
-        fail(key_path(key), "'" + value + "' is not allowed; allowed: " + join(allowed));
-    }
-    resolved_[key] = value;
-    return value;
-  }
-
-  std::array<double, 2> pair(const std::string& key, std::array<double, 2> fallback, double limit,
-                             const std::string& allowed) {
-    std::array<double, 2> value = fallback;
-    if (const json* v = find(key)) {
-      if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
-        fail(key_path(key), "must be an array of two numbers; allowed: " + allowed);
-      value = {(*v)[0].get<double>(), (*v)[1].get<double>()};
-      for (double x : value)
-        if (!std::isfinite(x) || std::abs(x) > limit) fail(key_path(key), "out of range; allowed: " + allowed);
-    }
-    resolved_[key] = value;
-    return value;
-  }
-
-  // An array of strings; absent means empty.
-  std::vector<std::string> strings(const std::string& key) {
-    std::vector<std::string> out;
-    if (const json* v = find(key)) {
-      if (!v->is_array()) fail(key_path(key), "must be an array of strings");
-      for (std::size_t i = 0; i < v->size(); ++i) {
-        if (!(*v)[i].is_string()) fail(key_path(key) + "[" + std::to_string(i) + "]", "must be a string");
-        out.push_back((*v)[i].get<std::string>());
-      }
-    }
-    resolved_[key] = out;
-    return out;
-  }
-
-  // An array of objects, each read by `read(reader, index)`; absent means empty.
-  template <typename Read>
-  void objects(const std::string& key, Read read) {
-    json& out = resolved_[key] = json::array();
-    const json* v = find(key);
-    if (!v) return;
-    if (!v->is_array()) fail(key_path(key), "must be an array of objects");
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      out.push_back(json::object());
-      Reader element((*v)[i], key_path(key) + "[" + std::to_string(i) + "]", file_, out.back());
-      read(element, i);
-      element.finish();
-    }
-  }
-
-  // A number that is only set when given (no default to fill in).
-  std::optional<double> optional_number(const std::string& key, double lo, double hi, const std::string& allowed) {
-    if (!object_.contains(key)) {
-      used_.insert(key);
-      return std::nullopt;
-    }
-    return number(key, 0.0, lo, hi, allowed);
-  }
-
-  // The keys of this object, for objects keyed by names.
-  std::vector<std::string> keys() const {
-    std::vector<std::string> out;
-    for (auto it = object_.begin(); it != object_.end(); ++it) out.push_back(it.key());
-    return out;
-  }
-
-  // A nested object; absent means all of its defaults.
-  Reader child(const std::string& key) {
-    static const json empty = json::object();
-    const json* v = find(key);
-    return Reader(v ? *v : empty, key_path(key), file_, resolved_[key]);
-  }
-
-  bool has(const std::string& key) const { return object_.contains(key); }
-
-  void finish() const {
-    std::vector<std::string> known(used_.begin(), used_.end());
-    for (auto it = object_.begin(); it != object_.end(); ++it)
-      if (!used_.count(it.key()))
-        fail(key_path(it.key()), "unknown key; allowed here: " + join(known));
-  }
-
- private:
-  static std::string to_text(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
-
-  const json& object_;
-  std::string path_;
-  std::string file_;
-  json& resolved_;
-  std::set<std::string> used_;
-};
 
 void read_spring(Reader r, physics::BiphasicSpringParams& s) {
   s.k1 = r.number("k1", s.k1, 0.0, 1e12, "0..1e12 N/m");
@@ -277,7 +113,7 @@ Scene parse_scene(const json& document, const std::string& name) {
       NeuralDriver& nd = scene.neural;
       nd.enabled = true;
       nd.circuit = d.choice("circuit", nd.circuit, {"motor-circuit", "connectome"});
-      nd.backend = d.choice("backend", nd.backend, {"rtl", "hls", "float"});
+      nd.backend = d.choice("backend", nd.backend, {engine::kBackendNames.begin(), engine::kBackendNames.end()});
       if (d.has("engine_formats")) {
         Reader q = d.child("engine_formats");
         hls::Formats f;
@@ -424,7 +260,7 @@ Scene parse_scene(const json& document, const std::string& name) {
   } catch (const std::invalid_argument& e) {
     throw SceneError(name + ": " + e.what());
   }
-  check_start_clear_of_obstacles(scene);
+  check_start_clear_of_obstacles(scene.physics, scene.pose, scene.source);
   return scene;
 }
 

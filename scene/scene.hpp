@@ -19,13 +19,10 @@
 #include "physics/body.hpp"
 #include "physics/params.hpp"
 #include "physics/sine_driver.hpp"
+#include "scene/reader.hpp"
 
 namespace lockworm::scene {
 
-class SceneError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct RunSettings {
   double duration = 4.0;      // s of simulated time
