@@ -104,7 +104,7 @@ class FixedPointBackend final : public NeuralBackend {
   int64_t saturations_ = 0;
 };
 
-// The same model in double precision (bridge/float_backend.cpp).
+// The same model in double precision (engine/float_backend.cpp).
 std::unique_ptr<NeuralBackend> make_float_backend(const neural::Network& network, double dt_s);
 
 }  // namespace lockworm::engine

@@ -35,7 +35,7 @@
 //    posterior to it, chatters at ~25 Hz on this body, which answers a
 //    muscle command within ~10 ms; it needs the slow, drag-dominated body
 //    of their model to oscillate at worm frequencies.
-//  - connectome: the full somatic nervous system (bridge/connectome.hpp),
+//  - connectome: the full somatic nervous system (neural/connectome.hpp),
 //    its DB/VB/DA/VA neurons bistable and proprioceptive by the same rule,
 //    the senses on the table's own neurons (ALM/AVM, PLM/PVM, FLP, PVD,
 //    ASEL, ASER, ASH, AFD; AWA with ASEL, AWC with ASER). It has no

@@ -105,7 +105,7 @@ struct ModelParams {
 ModelParams preset_seed2014();
 // The seed's body on agar as a real worm crawls: lying on its side (the
 // scene's default pose for this preset), anisotropic friction, a smoother
-// activation (C = 10, see bridge/scene.cpp).
+// activation (C = 10, see scene/scene.cpp).
 ModelParams preset_physiological();
 // By name ("seed2014", "physiological"); throws std::invalid_argument naming
 // the allowed names.

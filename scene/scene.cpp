@@ -252,7 +252,7 @@ Scene parse_scene(const json& document, const std::string& name) {
     }
     r.finish();
   }
-  // Pillars and walls (bridge/obstacles.cpp).
+  // Pillars and walls (scene/obstacles.cpp).
   p.obstacles = parse_obstacles(top.find("obstacles"), name, scene.resolved["obstacles"]);
   top.finish();
   try {

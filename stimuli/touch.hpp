@@ -1,6 +1,6 @@
-// Timed mechanical stimuli a scene applies during a run. They are sensed, not pushed: the body feels no
-// extra force (docs/scene.md). Chemical and thermal fields are in
-// bridge/environment.hpp.
+// Timed mechanical stimuli a scene applies during a run. They are sensed,
+// not pushed: the body feels no extra force (docs/scene.md). Chemical and
+// thermal fields are in stimuli/environment.hpp.
 #pragma once
 
 #include <vector>
