@@ -23,6 +23,7 @@
 #include "physics/model.hpp"
 #include "physics/sine_driver.hpp"
 #include "report/bundle.hpp"
+#include "run/atomic_file.hpp"
 
 namespace lockworm::report {
 
@@ -612,24 +613,10 @@ std::string render_report(const fs::path& run_dir) {
 
 void write_report(const fs::path& run_dir, const fs::path& html_path) {
   const std::string html = render_report(run_dir);
-  fs::path partial = html_path;
-  partial += ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out.write(html.data(), static_cast<std::streamsize>(html.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(partial, ignored);
-      throw ReportError(partial.string() + ": write failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(partial, html_path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(partial, ignored);
-    throw ReportError(html_path.string() + ": cannot be written (" + ec.message() + ")");
+  try {
+    run::write_file_atomically(html_path, html);
+  } catch (const run::FileWriteError& e) {
+    throw ReportError(e.what());
   }
 }
 

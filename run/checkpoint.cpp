@@ -2,7 +2,8 @@
 
 #include <fstream>
 #include <iterator>
-#include <system_error>
+
+#include "run/atomic_file.hpp"
 
 namespace lockworm::run {
 
@@ -11,7 +12,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kFormat = "lockworm-checkpoint";
-constexpr int kVersion = 2;  // 2: the energy guard's scale in the body state
+// 2: the energy guard's scale in the body state. 3: the outputs stay in the
+// staging folder the checkpoint names; it keeps their positions only.
+constexpr int kVersion = 3;
 
 nlohmann::json vec(const physics::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -109,52 +112,17 @@ engine::EngineSnapshot engine_from_json(const nlohmann::json& j) {
           j.at("integers").get<std::vector<std::int64_t>>()};
 }
 
-nlohmann::json to_json(const std::vector<analysis::MidlineFrame>& frames) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const analysis::MidlineFrame& f : frames) {
-    std::vector<double> flat;
-    flat.reserve(2 * f.points.size());
-    for (const Eigen::Vector2d& p : f.points) {
-      flat.push_back(p.x());
-      flat.push_back(p.y());
-    }
-    out.push_back({{"time", f.time}, {"xy", flat}});
-  }
-  return out;
-}
-
-std::vector<analysis::MidlineFrame> frames_from_json(const nlohmann::json& j) {
-  std::vector<analysis::MidlineFrame> frames;
-  for (const nlohmann::json& f : j) {
-    analysis::MidlineFrame frame;
-    frame.time = f.at("time").get<double>();
-    const auto flat = f.at("xy").get<std::vector<double>>();
-    for (std::size_t i = 0; i + 1 < flat.size(); i += 2) frame.points.emplace_back(flat[i], flat[i + 1]);
-    frames.push_back(std::move(frame));
-  }
-  return frames;
-}
-
 void write_checkpoint_file(const fs::path& file, const nlohmann::json& checkpoint) {
   nlohmann::json doc = checkpoint;
   doc["format"] = kFormat;
   doc["version"] = kVersion;
   const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(doc);
-  const fs::path partial = file.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(partial, ignored);
-      throw std::runtime_error(partial.string() + ": writing the checkpoint failed");
-    }
-  }
-  // rename() replaces the previous checkpoint in one step: a reader, or a
-  // run killed at any moment, sees either the old file or the new one.
-  fs::rename(partial, file);
+  // A reader, or a run killed at any moment, sees either the previous
+  // checkpoint or the new one.
+  write_file_atomically(file, {reinterpret_cast<const char*>(bytes.data()), bytes.size()});
 }
+
+fs::path checkpoint_outputs_path(const fs::path& out_dir) { return checkpoint_path(out_dir).string() + "-outputs"; }
 
 nlohmann::json read_checkpoint_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -165,7 +133,10 @@ nlohmann::json read_checkpoint_file(const fs::path& file) {
     throw CheckpointError(file.string() + ": not a lockworm checkpoint (written by lockworm run --checkpoint-every)");
   if (doc.value("version", 0) != kVersion)
     throw CheckpointError(file.string() + ": checkpoint version " + std::to_string(doc.value("version", 0)) +
-                          " is not supported; this lockworm reads version " + std::to_string(kVersion));
+                          " is not supported; this lockworm reads version " + std::to_string(kVersion) +
+                          (doc.value("version", 0) < kVersion
+                               ? " (finish that run with the lockworm that wrote it, or run the scene again)"
+                               : ""));
   return doc;
 }
 

@@ -1,20 +1,19 @@
-// Checkpoints: the whole state of a run in one file, so that a resumed run
-// ends byte-identical to an uninterrupted one. The file is CBOR (binary
+// Checkpoints: the whole state of a run in one file, and the position of each
+// output in the staging folder beside it, so that a resumed run ends
+// byte-identical to an uninterrupted one. The file is CBOR (binary
 // JSON; doubles stored exactly), written beside its final name and renamed,
 // so it is always either the previous complete checkpoint or the new one.
-// What goes in it is decided by the run loop (bridge/run.cpp); this file
+// What goes in it is decided by the run loop (run/run.cpp); this file
 // holds the encodings of the parts and the file handling.
 #pragma once
 
 #include <filesystem>
-#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "bridge/closed_loop.hpp"
 #include "engine/backend.hpp"
 #include "scene/scene.hpp"
-#include "analysis/gait.hpp"
 #include "physics/model.hpp"
 
 namespace lockworm::run {
@@ -41,8 +40,12 @@ bridge::LoopSnapshot loop_from_json(const nlohmann::json& j);
 nlohmann::json to_json(const engine::EngineSnapshot& engine);
 engine::EngineSnapshot engine_from_json(const nlohmann::json& j);
 
-nlohmann::json to_json(const std::vector<analysis::MidlineFrame>& frames);
-std::vector<analysis::MidlineFrame> frames_from_json(const nlohmann::json& j);
+// The staging folder of a run that writes checkpoints: DIR.checkpoint-outputs,
+// beside its checkpoint. The outputs are written there as the run goes; a
+// checkpoint names the folder and holds each output's position, so the folder
+// outlives a stopped run (a run without checkpoints stages in DIR.partial,
+// removed when it fails) and becomes DIR when the run, or its resume, ends.
+std::filesystem::path checkpoint_outputs_path(const std::filesystem::path& out_dir);
 
 // Writes FILE.partial, then renames it to FILE.
 void write_checkpoint_file(const std::filesystem::path& file, const nlohmann::json& checkpoint);

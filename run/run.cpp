@@ -3,12 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
-#include <sstream>
+#include <optional>
 #include <system_error>
 
 #include "engine/factory.hpp"
+#include "run/atomic_file.hpp"
 #include "run/checkpoint.hpp"
+#include "run/writer.hpp"
 #include "bridge/closed_loop.hpp"
 #include "scene/scene_model.hpp"
 #include "run/wcon.hpp"
@@ -28,33 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Removes the temporary folder unless the run got to the end.
-class StagingDir {
- public:
-  explicit StagingDir(const fs::path& target) : target_(target) {
-    const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    fs::create_directories(parent);
-    path_ = parent / (target.filename().string() + ".partial");
-    fs::remove_all(path_);
-    fs::create_directory(path_);
-  }
-  ~StagingDir() {
-    std::error_code ignored;
-    if (!committed_) fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-  void commit() {
-    if (fs::exists(target_)) fs::remove_all(target_);
-    fs::rename(path_, target_);
-    committed_ = true;
-  }
-
- private:
-  fs::path target_;
-  fs::path path_;
-  bool committed_ = false;
-};
-
 void check_output_dir(const fs::path& dir) {
   if (!fs::exists(dir)) return;
   if (!fs::is_directory(dir)) throw SceneError(dir.string() + ": --out exists and is not a folder");
@@ -69,16 +43,24 @@ analysis::MidlineFrame midline(const physics::Model& model, const physics::State
   return f;
 }
 
-void write_trajectory_header(std::ostream& out, int nodes) {
-  out << "time_s";
-  for (int i = 0; i < nodes; ++i) out << ",n" << i << "_x_m,n" << i << "_y_m,n" << i << "_z_m";
-  out << '\n';
+// The files of a run that it writes as it goes, in the staging folder.
+// The midlines are the analysis's input (gait, responses, WCON), kept
+// exactly, and read back at the end; the file is removed before the folder
+// becomes DIR.
+constexpr const char* kMidlines = ".midlines.f64";
+
+std::vector<std::string> trajectory_columns(int nodes) {
+  std::vector<std::string> c{"time_s"};
+  for (int i = 0; i < nodes; ++i)
+    for (const char* axis : {"_x_m", "_y_m", "_z_m"}) c.push_back("n" + std::to_string(i) + axis);
+  return c;
 }
 
-void write_trajectory_row(std::ostream& out, const physics::State& s) {
-  out << s.time;
-  for (Eigen::Index i = 0; i < s.x.size(); ++i) out << ',' << s.x[i];
-  out << '\n';
+std::vector<std::string> midline_columns(std::size_t points) {
+  std::vector<std::string> c{"time_s"};
+  for (std::size_t i = 0; i < points; ++i)
+    for (const char* axis : {"_x_m", "_y_m"}) c.push_back("p" + std::to_string(i) + axis);
+  return c;
 }
 
 // The neural side of a run: the circuit on its backend, the encoder and the
@@ -89,8 +71,6 @@ struct NeuralRig {
   engine::RtlHostPort* rtl = nullptr;  // when the backend is the RTL
   std::unique_ptr<bridge::SensoryEncoder> encoder;
   std::unique_ptr<bridge::ClosedLoop> loop;
-  std::ostringstream neurons;
-  std::ostringstream muscles;
 };
 
 std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& options, const physics::Model& model,
@@ -124,37 +104,15 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
   const bool senses_plate = !env.sources.empty() || env.thermal.has_value();
   rig->loop = std::make_unique<bridge::ClosedLoop>(model, state, stepper, *rig->backend, *rig->encoder, ls,
                                                    senses_plate ? &env : nullptr);
-
-  rig->neurons << std::setprecision(9) << "time_s";
-  for (const neural::Neuron& n : rig->circuit.network.neurons) rig->neurons << ',' << n.name << "_mV";
-  rig->neurons << '\n';
-  rig->muscles << std::setprecision(9) << "time_s";
-  for (const std::string& m : anatomy::muscle_names()) rig->muscles << ',' << m;
-  rig->muscles << '\n';
   return rig;
-}
-
-void write_neural_row(NeuralRig& rig, double t) {
-  rig.neurons << t;
-  for (int i = 0; i < rig.backend->neuron_count(); ++i) rig.neurons << ',' << rig.backend->potential_mV(i);
-  rig.neurons << '\n';
-  rig.muscles << t;
-  for (int m = 0; m < anatomy::kMuscleCount; ++m) rig.muscles << ',' << rig.backend->theta(m);
-  rig.muscles << '\n';
-}
-
-void write_file(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
 
 // One run of a scene, tick by tick. A tick is one neural step with its
 // physics steps, or one physics step without an engine. Everything a tick
 // depends on is a member, so that checkpoint() and restore() capture it
-// whole. The text outputs are kept in memory until the end: a run that
-// stops early, however it stops, leaves no half-written file.
+// whole, except the outputs: those are appended to their files in the
+// staging folder as they come (memory stays flat with run length), and a
+// checkpoint keeps where each of them stands.
 class SceneRun {
  public:
   SceneRun(const Scene& scene, const std::string& backend, const RunOptions& options)
@@ -166,16 +124,34 @@ class SceneRun {
         stepper_(model_),
         heading_(std::cos(scene.pose.heading), std::sin(scene.pose.heading)) {
     const NeuralDriver& nd = scene.neural;
-    trajectory_ << std::setprecision(9);
-    write_trajectory_header(trajectory_, model_.node_count());
-    write_trajectory_row(trajectory_, state_);
-    frames_.push_back(midline(model_, state_));
     if (nd.enabled) rig_ = make_rig(scene, options, model_, state_, stepper_, backend);
     per_tick_ = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
     ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
     summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
-    if (has_stimuli()) stimuli_ << std::setprecision(9) << "time_s,stimulus,kind,event,position,force_uN,x_mm,y_mm\n";
     active_.assign(scene.touches.size(), 0);
+    outputs_.push_back({"trajectory.csv", TableFormat::csv, trajectory_columns(model_.node_count())});
+    midline_points_ = midline(model_, state_).points.size();
+    outputs_.push_back({kMidlines, TableFormat::f64, midline_columns(midline_points_)});
+    if (has_stimuli())
+      outputs_.push_back({"stimuli.csv", TableFormat::csv,
+                          {"time_s", "stimulus", "kind", "event", "position", "force_uN", "x_mm", "y_mm"}});
+    if (rig_) {
+      std::vector<std::string> neurons{"time_s"}, muscles{"time_s"};
+      for (const neural::Neuron& n : rig_->circuit.network.neurons) neurons.push_back(n.name + "_mV");
+      for (const std::string& m : anatomy::muscle_names()) muscles.push_back(m);
+      outputs_.push_back({"neurons.csv", TableFormat::csv, neurons});
+      outputs_.push_back({"muscles.csv", TableFormat::csv, muscles});
+    }
+    row_.resize(std::max({2 * midline_points_, static_cast<std::size_t>(anatomy::kMuscleCount),
+                          rig_ ? rig_->circuit.network.neurons.size() : 0}));
+  }
+
+  // A run from the start: its tables are created in `dir` with the initial
+  // state's row.
+  void start(const fs::path& dir) {
+    dir_ = dir;
+    for (Output& o : outputs_) o.writer = create_table(o.format, dir / o.file, o.columns);
+    record_frame();
   }
 
   std::int64_t tick() const { return tick_; }
@@ -196,9 +172,15 @@ class SceneRun {
         const bool on = t >= s.time && t < s.time + s.duration;
         if (on == (active_[i] != 0)) continue;
         active_[i] = on;
-        stimuli_ << t << ',' << i << ',' << stimuli::to_string(s.kind) << ',' << (on ? "on," : "off,");
-        if (s.kind != TouchStimulus::Kind::tap) stimuli_ << s.position;
-        stimuli_ << ',' << s.force_uN << ",,\n";
+        const Cell row[] = {t,
+                            static_cast<std::int64_t>(i),
+                            stimuli::to_string(s.kind),
+                            on ? "on" : "off",
+                            s.kind != TouchStimulus::Kind::tap ? Cell(s.position) : Cell(),
+                            s.force_uN,
+                            Cell(),
+                            Cell()};
+        table("stimuli.csv").append(row);
       }
       if (!(now == touch_)) {
         touch_ = now;
@@ -234,7 +216,11 @@ class SceneRun {
           warned_deadline_ = true;
         }
       }
-      write_neural_row(*rig_, t);
+      const int neurons = rig_->backend->neuron_count();
+      for (int i = 0; i < neurons; ++i) row_[static_cast<std::size_t>(i)] = rig_->backend->potential_mV(i);
+      table("neurons.csv").append(t, std::span(row_).first(static_cast<std::size_t>(neurons)));
+      for (int m = 0; m < anatomy::kMuscleCount; ++m) row_[static_cast<std::size_t>(m)] = rig_->backend->theta(m);
+      table("muscles.csv").append(t, std::span(row_).first(anatomy::kMuscleCount));
     } else {
       state_.theta = physics::sine_theta(scene_.driver, state_.time);
       stepper_.step(state_);
@@ -246,13 +232,18 @@ class SceneRun {
     ++tick_;
     const std::int64_t done = tick_ * per_tick_;
     if (done % scene_.run.trajectory_every == 0 || tick_ == ticks_) {
-      write_trajectory_row(trajectory_, state_);
-      frames_.push_back(midline(model_, state_));
+      record_frame();
       if (options_.on_frame) options_.on_frame(state_.time);
     }
   }
 
-  nlohmann::json checkpoint() const {
+  // The staging folder the tables are written to.
+  const fs::path& dir() const { return dir_; }
+
+  // The run's state for `file`: every table flushed, and where it stands,
+  // with the staging folder named relative to the checkpoint's folder (the
+  // two may move together).
+  nlohmann::json checkpoint(const fs::path& file) {
     nlohmann::json j;
     j["scene_source"] = scene_.source;
     j["scene"] = scene_.resolved;
@@ -260,7 +251,6 @@ class SceneRun {
     j["tick"] = tick_;
     j["ticks"] = ticks_;
     j["state"] = to_json(state_);
-    j["frames"] = to_json(frames_);
     j["run"] = {{"max_contacts", summary_.max_contacts},
                 {"max_contact_sweeps", summary_.max_contact_sweeps},
                 {"unconverged_contact_steps", summary_.unconverged_contact_steps},
@@ -273,24 +263,31 @@ class SceneRun {
                  {touch_.gentle_anterior_uN, touch_.gentle_posterior_uN, touch_.harsh_anterior_uN,
                   touch_.harsh_posterior_uN}},
                 {"active", active_}};
-    j["outputs"] = {{"trajectory", trajectory_.str()}, {"stimuli", stimuli_.str()}};
+    nlohmann::json tables = nlohmann::json::object();
+    for (Output& o : outputs_) {
+      const WriterPosition at = o.writer->flush();
+      tables[o.file] = {{"rows", at.rows}, {"bytes", at.bytes}};
+    }
+    const fs::path folder =
+        fs::absolute(dir_).lexically_normal().lexically_proximate(fs::absolute(file).parent_path().lexically_normal());
+    j["outputs"] = {{"folder", folder.generic_string()}, {"tables", tables}};
     if (rig_) {
       j["loop"] = to_json(rig_->loop->snapshot());
       j["engine"] = to_json(rig_->backend->snapshot());
-      j["outputs"]["neurons"] = rig_->neurons.str();
-      j["outputs"]["muscles"] = rig_->muscles.str();
     }
     return j;
   }
 
-  // `what` names the checkpoint file in errors.
-  void restore(const nlohmann::json& j, const std::string& what) {
+  // Continues from checkpoint `file`: the state, and the tables in the
+  // staging folder it names, cut back to where they stood. Every table is
+  // checked before any is changed.
+  void restore(const nlohmann::json& j, const fs::path& file) {
+    const std::string what = file.string();
     if (j.at("ticks").get<std::int64_t>() != ticks_ || j.at("backend").get<std::string>() != backend_)
       throw CheckpointError(what + ": does not fit its own scene (ticks or backend differ)");
     tick_ = j.at("tick").get<std::int64_t>();
     if (tick_ < 0 || tick_ > ticks_) throw CheckpointError(what + ": tick " + std::to_string(tick_) + " out of range");
     state_ = state_from_json(j.at("state"), model_.node_count(), what);
-    frames_ = frames_from_json(j.at("frames"));
     const nlohmann::json& r = j.at("run");
     summary_.max_contacts = r.at("max_contacts").get<int>();
     summary_.max_contact_sweeps = r.at("max_contact_sweeps").get<int>();
@@ -305,26 +302,48 @@ class SceneRun {
               touch.at(3).get<double>()};
     active_ = r.at("active").get<std::vector<char>>();
     if (active_.size() != scene_.touches.size()) throw CheckpointError(what + ": stimulus count differs from its scene");
-    const nlohmann::json& out = j.at("outputs");
-    replace_text(trajectory_, out.at("trajectory").get<std::string>());
-    replace_text(stimuli_, out.at("stimuli").get<std::string>());
     if (rig_) {
       rig_->loop->restore(loop_from_json(j.at("loop")));
       rig_->backend->restore(engine_from_json(j.at("engine")));
-      replace_text(rig_->neurons, out.at("neurons").get<std::string>());
-      replace_text(rig_->muscles, out.at("muscles").get<std::string>());
+    }
+    const nlohmann::json& out = j.at("outputs");
+    dir_ = file.parent_path() / out.at("folder").get<std::string>();
+    std::vector<WriterPosition> at;
+    try {
+      for (const Output& o : outputs_) {
+        const nlohmann::json& t = out.at("tables").at(o.file);
+        at.push_back({t.at("rows").get<std::uint64_t>(), t.at("bytes").get<std::uint64_t>()});
+        check_table(dir_ / o.file, at.back());
+      }
+      for (std::size_t i = 0; i < outputs_.size(); ++i)
+        outputs_[i].writer = reopen_table(outputs_[i].format, dir_ / outputs_[i].file, outputs_[i].columns, at[i]);
+    } catch (const OutputError& e) {
+      throw CheckpointError(what + ": " + e.what());
     }
   }
 
-  // Writes every output into `dir`.
-  RunSummary finish(const fs::path& dir) {
+  // Closes the tables and writes the rest of the outputs (summary, WCON)
+  // into the staging folder.
+  RunSummary finish() {
     const NeuralDriver& nd = scene_.neural;
-    write_file(dir / "trajectory.csv", trajectory_.str());
-    if (has_stimuli()) write_file(dir / "stimuli.csv", stimuli_.str());
+    for (Output& o : outputs_) {
+      o.writer->flush();
+      o.writer.reset();
+    }
+    // The one part of a run that grows with its length: the gait and
+    // response measures take every recorded midline (16 bytes a point).
+    const fs::path midlines = dir_ / kMidlines;
+    frames_.clear();
+    read_f64_rows(midlines, 1 + 2 * midline_points_, [&](std::span<const double> row) {
+      analysis::MidlineFrame& f = frames_.emplace_back();
+      f.time = row[0];
+      f.points.reserve(midline_points_);
+      for (std::size_t p = 0; p < midline_points_; ++p) f.points.emplace_back(row[1 + 2 * p], row[2 + 2 * p]);
+    });
+    fs::remove(midlines);
+    const fs::path dir = dir_;
     RunSummary summary = summary_;
     if (rig_) {
-      write_file(dir / "neurons.csv", rig_->neurons.str());
-      write_file(dir / "muscles.csv", rig_->muscles.str());
       summary.backend = backend_;
       summary.circuit = rig_->circuit.name;
       summary.neural_steps = ticks_;
@@ -380,8 +399,8 @@ class SceneRun {
     if (has_stimuli()) j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses()}};
     write_wcon(dir / "trajectory.wcon", frames_, scene_.source);
     j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
-    write_file(dir / "summary.json", j.dump(2) + '\n');
-    write_file(dir / "scene.resolved.json", scene_.resolved.dump(2) + '\n');
+    write_file_atomically(dir / "summary.json", j.dump(2) + '\n');
+    write_file_atomically(dir / "scene.resolved.json", scene_.resolved.dump(2) + '\n');
     if (!options_.trace_fst.empty()) rig_.reset();  // closes the waveform
     return summary;
   }
@@ -391,16 +410,44 @@ class SceneRun {
     return !scene_.touches.empty() || !scene_.environment.sources.empty() || scene_.environment.thermal.has_value();
   }
 
+  struct Output {
+    std::string file;  // in the staging folder
+    TableFormat format;
+    std::vector<std::string> columns;
+    std::unique_ptr<TableWriter> writer = nullptr;
+  };
+
+  TableWriter& table(std::string_view file) {
+    for (Output& o : outputs_)
+      if (o.file == file) return *o.writer;
+    throw std::logic_error("no output " + std::string(file));
+  }
+
+  // A recorded frame: the trajectory row and the midline.
+  void record_frame() {
+    outputs_[0].writer->append(state_.time, std::span(state_.x.data(), static_cast<std::size_t>(state_.x.size())));
+    const analysis::MidlineFrame f = midline(model_, state_);
+    for (std::size_t p = 0; p < f.points.size(); ++p) {
+      row_[2 * p] = f.points[p].x();
+      row_[2 * p + 1] = f.points[p].y();
+    }
+    outputs_[1].writer->append(f.time, std::span(row_).first(2 * f.points.size()));
+  }
+
   // The plate's fields are there from the start: one "on" row each.
   void log_fields() {
     const stimuli::Environment& env = scene_.environment;
-    std::size_t index = scene_.touches.size();
-    for (const stimuli::ChemicalSource& c : env.sources)
-      stimuli_ << state_.time << ',' << index++ << ',' << (c.repellent ? "repellent" : "attractant") << ",on,,,"
-               << 1e3 * c.at.x() << ',' << 1e3 * c.at.y() << '\n';
-    if (env.thermal)
-      stimuli_ << state_.time << ',' << index << ",temperature,on,,," << 1e3 * env.thermal->at.x() << ','
-               << 1e3 * env.thermal->at.y() << '\n';
+    auto index = static_cast<std::int64_t>(scene_.touches.size());
+    for (const stimuli::ChemicalSource& c : env.sources) {
+      const Cell row[] = {state_.time, index++, c.repellent ? "repellent" : "attractant", "on", Cell(), Cell(),
+                          1e3 * c.at.x(), 1e3 * c.at.y()};
+      table("stimuli.csv").append(row);
+    }
+    if (env.thermal) {
+      const Cell row[] = {state_.time, index, "temperature", "on", Cell(), Cell(), 1e3 * env.thermal->at.x(),
+                          1e3 * env.thermal->at.y()};
+      table("stimuli.csv").append(row);
+    }
   }
 
   // What each stimulus did, measured on the recorded midlines (the nose is
@@ -445,11 +492,6 @@ class SceneRun {
     return out;
   }
 
-  static void replace_text(std::ostringstream& out, const std::string& text) {
-    out.str("");
-    out << text;
-  }
-
   const Scene& scene_;
   RunOptions options_;
   std::string backend_;
@@ -461,9 +503,11 @@ class SceneRun {
   int per_tick_ = 1;
   std::int64_t ticks_ = 0;
   std::int64_t tick_ = 0;
-  std::ostringstream trajectory_;
-  std::ostringstream stimuli_;
-  std::vector<analysis::MidlineFrame> frames_;
+  std::vector<Output> outputs_;  // trajectory, midlines first
+  fs::path dir_;
+  std::size_t midline_points_ = 0;
+  std::vector<double> row_;  // one row of values, reused
+  std::vector<analysis::MidlineFrame> frames_;  // filled by finish() only
   RunSummary summary_;  // the running maxima and sums; the rest is filled in by finish()
   bool warned_deadline_ = false;
   double linear_iterations_ = 0.0;
@@ -487,9 +531,9 @@ std::string run_backend(const Scene& scene, const RunOptions& options) {
   return options.backend.empty() ? nd.backend : options.backend;
 }
 
-// Runs `run` from its current tick to the end, checkpointing as asked,
-// then writes the outputs to out_dir through a staging folder.
-RunSummary complete(SceneRun& run, const fs::path& out_dir, const RunOptions& options) {
+// Runs `run` from its current tick to the end, checkpointing as asked, then
+// completes its outputs in the staging folder and renames that to out_dir.
+RunSummary complete(SceneRun& run, PendingPath& staging, const fs::path& out_dir, const RunOptions& options) {
   std::int64_t every = 0;
   if (options.checkpoint_every > 0.0) {
     every = std::llround(options.checkpoint_every / run.tick_seconds());
@@ -502,18 +546,18 @@ RunSummary complete(SceneRun& run, const fs::path& out_dir, const RunOptions& op
   while (run.tick() < run.ticks()) {
     run.advance();
     if (every > 0 && run.tick() % every == 0 && run.tick() < run.ticks()) {
-      nlohmann::json j = run.checkpoint();
+      nlohmann::json j = run.checkpoint(checkpoint);
       j["checkpoint_every_s"] = options.checkpoint_every;
       write_checkpoint_file(checkpoint, j);
+      staging.keep();  // the checkpoint needs it, however this run ends
       if (options.on_checkpoint) options.on_checkpoint(checkpoint);
     }
   }
   const auto stop = std::chrono::steady_clock::now();
-  StagingDir staging(out_dir);
-  RunSummary summary = run.finish(staging.path());
+  RunSummary summary = run.finish();
   summary.wall_seconds = std::chrono::duration<double>(stop - start).count();
   summary.realtime_factor = summary.wall_seconds > 0 ? summary.sim_seconds / summary.wall_seconds : 0.0;
-  if (options.before_commit) options.before_commit(staging.path());
+  if (options.before_commit) options.before_commit(staging.partial());
   staging.commit();
   // The run is complete; its checkpoint is superseded by the outputs.
   std::error_code ignored;
@@ -528,26 +572,24 @@ RunSummary run_scene(const Scene& scene, const fs::path& out_dir, const RunOptio
   const std::string backend = run_backend(scene, options);
   // The waveform is written beside its final name and renamed on success.
   RunOptions run_options = options;
-  if (!options.trace_fst.empty()) run_options.trace_fst = options.trace_fst + ".partial";
-  struct PartialTrace {
-    std::string path;
-    ~PartialTrace() {
-      std::error_code ignored;
-      if (!path.empty()) fs::remove(path, ignored);
-    }
-  } partial_trace{run_options.trace_fst};
+  std::optional<PendingPath> trace;
+  if (!options.trace_fst.empty()) run_options.trace_fst = trace.emplace(options.trace_fst).partial().string();
   SceneRun run(scene, backend, run_options);
-  RunSummary summary = complete(run, out_dir, run_options);
-  if (!options.trace_fst.empty()) {
-    fs::rename(partial_trace.path, options.trace_fst);
-    partial_trace.path.clear();
-  }
+  // A run that checkpoints stages where its checkpoints say, and a fresh run
+  // there makes an earlier checkpoint of DIR meaningless: both are replaced.
+  const bool checkpointed = options.checkpoint_every > 0.0;
+  PendingPath staging(out_dir, checkpointed ? checkpoint_outputs_path(out_dir) : fs::path());
+  if (checkpointed) fs::remove(checkpoint_path(out_dir));
+  fs::remove_all(staging.partial());
+  fs::create_directories(staging.partial());
+  run.start(staging.partial());
+  RunSummary summary = complete(run, staging, out_dir, run_options);
+  if (trace) trace->commit();
   return summary;
 }
 
 RunSummary resume_run(const fs::path& checkpoint_file, const fs::path& out_dir, const RunOptions& options) {
   const nlohmann::json j = read_checkpoint_file(checkpoint_file);
-  const std::string what = checkpoint_file.string();
   if (!options.backend.empty() || !options.trace_fst.empty())
     throw SceneError("resume: --backend and --trace are fixed by the checkpoint's run");
   check_output_dir(out_dir);
@@ -555,7 +597,7 @@ RunSummary resume_run(const fs::path& checkpoint_file, const fs::path& out_dir, 
   try {
     scene = scene::parse_scene(j.at("scene"), j.at("scene_source").get<std::string>());
   } catch (const nlohmann::json::exception& e) {
-    throw CheckpointError(what + ": " + e.what());
+    throw CheckpointError(checkpoint_file.string() + ": " + e.what());
   }
   RunOptions run_options = options;
   if (scene.neural.enabled) run_options.backend = j.at("backend").get<std::string>();
@@ -563,15 +605,18 @@ RunSummary resume_run(const fs::path& checkpoint_file, const fs::path& out_dir, 
   const std::string backend = run_backend(scene, run_options);
   SceneRun run(scene, backend, run_options);
   try {
-    run.restore(j, what);
+    run.restore(j, checkpoint_file);
   } catch (const nlohmann::json::exception& e) {
-    throw CheckpointError(what + ": damaged checkpoint: " + e.what());
+    throw CheckpointError(checkpoint_file.string() + ": damaged checkpoint: " + e.what());
   } catch (const std::invalid_argument& e) {
-    throw CheckpointError(what + ": " + e.what());
+    throw CheckpointError(checkpoint_file.string() + ": " + e.what());
   }
-  RunSummary summary = complete(run, out_dir, run_options);
+  // The run goes on in the checkpoint's staging folder, which stays if it
+  // fails (the checkpoint still fits it) and becomes out_dir if it ends.
+  PendingPath staging(out_dir, run.dir());
+  staging.keep();
   // A checkpoint kept elsewhere than beside DIR is the user's to remove.
-  return summary;
+  return complete(run, staging, out_dir, run_options);
 }
 
 }  // namespace lockworm::run

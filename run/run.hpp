@@ -47,24 +47,29 @@ struct RunOptions {
   // failure in it leaves no DIR behind either.
   std::function<void(const std::filesystem::path&)> before_commit;
   // Simulated seconds between checkpoints (0: none). Each one replaces
-  // checkpoint_path(DIR) atomically; a completed run removes it.
+  // checkpoint_path(DIR) atomically; a completed run removes it. Such a run
+  // stages its outputs in checkpoint_outputs_path(DIR), which stays when the
+  // run stops after a checkpoint (the checkpoint needs it).
   double checkpoint_every = 0.0;
   // Called after each checkpoint is written (the tests stop a run here).
   std::function<void(const std::filesystem::path&)> on_checkpoint;
 };
 
 // Runs the scene and writes DIR/summary.json, DIR/trajectory.csv and
-// DIR/scene.resolved.json. Everything is written into a temporary sibling
-// folder that replaces DIR only when the run succeeded, so a failed run leaves
-// no half-written DIR. DIR may already exist only if empty or a previous
-// lockworm output (it has a summary.json).
+// DIR/scene.resolved.json (and the neural and stimulus tables). The tables
+// are written row by row, as the run goes, into a staging folder beside DIR
+// (DIR.partial) that replaces DIR only when the run succeeded, so a failed
+// run leaves no half-written DIR. DIR may already exist only if empty or a
+// previous lockworm output (it has a summary.json).
 RunSummary run_scene(const scene::Scene& scene, const std::filesystem::path& out_dir, const RunOptions& options = {});
 
 // Continues the run a checkpoint holds to its end and writes its outputs to
 // out_dir, byte-identical to those of the uninterrupted run. The scene, the
 // backend and the checkpoint interval come from the checkpoint (options may
-// change the interval; backend and trace must be empty). A bad checkpoint
-// is a CheckpointError (bridge/checkpoint.hpp) naming the file.
+// change the interval; backend and trace must be empty). It goes on in the
+// staging folder the checkpoint names, each output cut back to where the
+// checkpoint left it. A bad checkpoint, or a staging folder that lost part
+// of an output, is a CheckpointError (run/checkpoint.hpp) naming the file.
 RunSummary resume_run(const std::filesystem::path& checkpoint, const std::filesystem::path& out_dir,
                       const RunOptions& options = {});
 

@@ -31,48 +31,51 @@ namespace {
 
 // Fixed decimals: the same frames give the same bytes, and 0.1 um is far
 // below what the body model resolves.
-void append(std::string& out, double value, const char* format) {
+void put(std::ostream& out, double value, const char* format) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, format, value);
-  out += buf;
+  const int n = std::snprintf(buf, sizeof buf, format, value);
+  out.write(buf, n);
+}
+
+// One of the track's arrays, x (axis 0) or y (axis 1): a midline per frame.
+void put_axis(std::ostream& out, const std::vector<analysis::MidlineFrame>& frames, int points, int axis) {
+  out << '[';
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::vector<Eigen::Vector2d> m = resample_midline(frames[i].points, points);
+    if (i > 0) out << ",\n  ";
+    out << '[';
+    for (int k = 0; k < points; ++k) {
+      if (k > 0) out << ',';
+      put(out, 1e3 * m[static_cast<std::size_t>(k)][axis], "%.4f");
+    }
+    out << ']';
+  }
+  out << ']';
 }
 
 }  // namespace
 
+// Written straight to the file, array by array: a long run's midlines as
+// text are several times their size in memory.
 void write_wcon(const std::filesystem::path& file, const std::vector<analysis::MidlineFrame>& frames,
                 const std::string& scene, int points) {
-  std::string t = "[", x = "[", y = "[";
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const std::vector<Eigen::Vector2d> m = resample_midline(frames[i].points, points);
-    if (i > 0) {
-      t += ',';
-      x += ",\n  ";
-      y += ",\n  ";
-    }
-    append(t, frames[i].time, "%.6f");
-    x += '[';
-    y += '[';
-    for (int k = 0; k < points; ++k) {
-      if (k > 0) {
-        x += ',';
-        y += ',';
-      }
-      append(x, 1e3 * m[static_cast<std::size_t>(k)].x(), "%.4f");
-      append(y, 1e3 * m[static_cast<std::size_t>(k)].y(), "%.4f");
-    }
-    x += ']';
-    y += ']';
-  }
-  t += ']';
-  x += ']';
-  y += ']';
   const nlohmann::json units = {{"t", "s"}, {"x", "mm"}, {"y", "mm"}};
   const nlohmann::json metadata = {{"software", {{"name", "lockworm"}, {"settings", scene}}},
                                    {"comment", "simulated; midline head first, " + std::to_string(points) +
                                                    " points equally spaced in arc length"}};
-  std::ofstream out(file);
-  out << "{\n\"units\": " << units.dump() << ",\n\"metadata\": " << metadata.dump() << ",\n\"data\": [{\"id\": \"1\",\n\"t\": "
-      << t << ",\n\"x\": " << x << ",\n\"y\": " << y << "}]\n}\n";
+  std::ofstream out(file, std::ios::binary);
+  out << "{\n\"units\": " << units.dump() << ",\n\"metadata\": " << metadata.dump()
+      << ",\n\"data\": [{\"id\": \"1\",\n\"t\": [";
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (i > 0) out << ',';
+    put(out, frames[i].time, "%.6f");
+  }
+  out << "],\n\"x\": ";
+  put_axis(out, frames, points, 0);
+  out << ",\n\"y\": ";
+  put_axis(out, frames, points, 1);
+  out << "}]\n}\n";
+  out.close();
   if (!out) throw std::runtime_error(file.string() + ": write failed");
 }
 

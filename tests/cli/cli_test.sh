@@ -94,8 +94,9 @@ check "a missed deadline is a warning by default" "[ $? -eq 0 ] && grep -qF 'war
 check "the summary reports the negative slack" "grep -q '\"deadline_slack_ns\": -' '$work/n-slow/summary.json'"
 
 # Checkpoint and resume. The run is killed (SIGKILL, no clean-up) once its
-# first checkpoint exists; it leaves that checkpoint and nothing else, and
-# the resumed run ends byte-identical to one never interrupted.
+# first checkpoint exists; it leaves that checkpoint and its outputs so far
+# (cp.checkpoint-outputs, which the checkpoint names) and no output folder,
+# and the resumed run ends byte-identical to one never interrupted.
 "$bin" run "$data/neural-checkpoint.json" --out "$work/cp-straight" -q
 "$bin" run "$data/neural-checkpoint.json" --out "$work/cp" -q --checkpoint-every 0.05 &
 pid=$!
@@ -105,10 +106,12 @@ wait $pid 2>/dev/null
 check "a killed run leaves its checkpoint" "[ -s '$work/cp.checkpoint' ]"
 check "a killed run leaves no output and no partial file" \
   "[ ! -e '$work/cp' ] && [ ! -e '$work/cp.partial' ] && [ ! -e '$work/cp.checkpoint.partial' ]"
+check "a killed run keeps its outputs so far beside the checkpoint" "[ -s '$work/cp.checkpoint-outputs/trajectory.csv' ]"
 "$bin" resume "$work/cp.checkpoint" -q
 check "resume completes the run" "[ \$? -eq 0 ] && [ -s '$work/cp/summary.json' ]"
 check "the resumed run is byte-identical to the uninterrupted one" "diff -r '$work/cp-straight' '$work/cp' >/dev/null"
 check "a completed run removes its checkpoint" "[ ! -e '$work/cp.checkpoint' ]"
+check "a completed resume leaves no staging folder" "[ ! -e '$work/cp.checkpoint-outputs' ]"
 echo "not a checkpoint" > "$work/junk.checkpoint"
 "$bin" resume "$work/junk.checkpoint" -q 2>"$work/stderr"
 check "a bad checkpoint is refused, naming the file" \

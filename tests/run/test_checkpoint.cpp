@@ -34,8 +34,12 @@ fs::path temp(const std::string& name) {
   const fs::path p = fs::path(::testing::TempDir()) / ("lockworm-checkpoint-" + name);
   fs::remove_all(p);
   fs::remove(checkpoint_path(p));
+  fs::remove_all(checkpoint_outputs_path(p));
+  fs::remove_all(p.string() + ".partial");
   return p;
 }
+
+std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
 
 // A short touch experiment: engine, loop, touch state and stimuli log all
 // carry across the checkpoint (the touch starts before it and ends after),
@@ -135,7 +139,8 @@ TEST(Checkpoint, ResumedRunBetweenWallsIsByteIdentical) {
   check_resume(scene, "walls");
 }
 
-// Checkpointing itself must not change the run.
+// Checkpointing itself must not change the run; its outputs are staged as
+// it goes.
 TEST(Checkpoint, CheckpointedRunMatchesThePlainRun) {
   const Scene scene = touch_scene("hls");
   const fs::path plain = temp("plain");
@@ -144,10 +149,26 @@ TEST(Checkpoint, CheckpointedRunMatchesThePlainRun) {
   RunOptions options;
   options.checkpoint_every = 0.01;
   int written = 0;
-  options.on_checkpoint = [&](const fs::path&) { ++written; };
+  std::size_t previous = 0;
+  options.on_checkpoint = [&](const fs::path&) {
+    ++written;
+    // Each checkpoint finds the rows so far in the staging folder, the
+    // beginning of what the plain run wrote: 1 ms neural steps, a frame
+    // every 5, so 2 frames and 10 neuron rows per checkpoint.
+    const fs::path staging = checkpoint_outputs_path(checked);
+    const std::string trajectory = bytes(staging / "trajectory.csv");
+    const std::string neurons = bytes(staging / "neurons.csv");
+    EXPECT_EQ(lines(trajectory), 2u + 2u * static_cast<std::size_t>(written));
+    EXPECT_EQ(lines(neurons), 1u + 10u * static_cast<std::size_t>(written));
+    EXPECT_EQ(trajectory, bytes(plain / "trajectory.csv").substr(0, trajectory.size()));
+    EXPECT_EQ(neurons, bytes(plain / "neurons.csv").substr(0, neurons.size()));
+    EXPECT_GT(trajectory.size(), previous);
+    previous = trajectory.size();
+  };
   run_scene(scene, checked, options);
   EXPECT_EQ(written, 19);  // at 0.01 .. 0.19 s; none at the end
   expect_same_outputs(plain, checked);
+  EXPECT_FALSE(fs::exists(checkpoint_outputs_path(checked)));
   fs::remove_all(plain);
   fs::remove_all(checked);
 }
@@ -165,6 +186,7 @@ class BadCheckpoint : public ::testing::Test {
   }
   void TearDown() override {
     fs::remove(checkpoint_path(out_));
+    fs::remove_all(checkpoint_outputs_path(out_));
     fs::remove_all(out_);
   }
   void write(const nlohmann::json& j) {
@@ -224,6 +246,53 @@ TEST_F(BadCheckpoint, MissingPartIsRejected) {
   good_.erase("loop");
   write(good_);
   expect_error("damaged checkpoint");
+}
+
+// Version 2 checkpoints held the outputs themselves; their runs cannot go on
+// in a staging folder they never had.
+TEST_F(BadCheckpoint, OlderVersionIsRejected) {
+  good_["version"] = 2;
+  write(good_);
+  expect_error("version 2 is not supported");
+}
+
+// The checkpoint holds where each output stood; the outputs are in the
+// staging folder beside it, and resume refuses one that lost any of them.
+TEST_F(BadCheckpoint, ShorterStagingFileIsRejected) {
+  const fs::path trajectory = checkpoint_outputs_path(out_) / "trajectory.csv";
+  const fs::path muscles = checkpoint_outputs_path(out_) / "muscles.csv";
+  const std::string kept = bytes(muscles);
+  fs::resize_file(trajectory, fs::file_size(trajectory) / 2);
+  expect_error(trajectory.string());
+  EXPECT_EQ(bytes(muscles), kept) << "a refused resume must leave the staging folder as it was";
+}
+
+TEST_F(BadCheckpoint, MissingStagingFileIsRejected) {
+  const fs::path neurons = checkpoint_outputs_path(out_) / "neurons.csv";
+  fs::remove(neurons);
+  expect_error(neurons.string());
+}
+
+TEST_F(BadCheckpoint, MissingStagingFolderIsRejected) {
+  fs::remove_all(checkpoint_outputs_path(out_));
+  expect_error((checkpoint_outputs_path(out_) / "trajectory.csv").string());
+}
+
+// The outputs reach their files while the run goes, not at its end: by the
+// last frame most of the trajectory is in the staging file (the writer's
+// buffer holds at most 64 KiB), and it is the beginning of the final file.
+TEST(Checkpoint, OutputsAreWrittenAsTheRunGoes) {
+  const fs::path out = temp("streamed");
+  std::string staged;
+  RunOptions options;
+  options.on_frame = [&](double) { staged = bytes(out.string() + ".partial/trajectory.csv"); };
+  run_scene(touch_scene("hls"), out, options);
+  const std::string final_bytes = bytes(out / "trajectory.csv");
+  EXPECT_FALSE(staged.empty());
+  EXPECT_GE(staged.size() + (64u << 10), final_bytes.size());
+  EXPECT_EQ(staged, final_bytes.substr(0, staged.size()));
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  fs::remove_all(out);
 }
 
 TEST(Checkpoint, IntervalShorterThanAStepIsAnError) {
