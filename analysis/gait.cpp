@@ -470,6 +470,13 @@ std::vector<double> midline_curvature(const std::vector<Eigen::Vector2d>& points
   return kappa;
 }
 
+MidlineFrame midline(const physics::Model& model, const physics::State& s) {
+  MidlineFrame f;
+  f.time = s.time;
+  for (const physics::Vec3& c : physics::ring_centres(model, s.x)) f.points.emplace_back(c.x(), c.y());
+  return f;
+}
+
 GaitMetrics measure_gait(const std::vector<MidlineFrame>& frames, const Eigen::Vector2d& heading) {
   validate(frames, heading);
   const Eigen::Vector2d dir = heading.normalized();

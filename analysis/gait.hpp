@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "physics/model.hpp"
+
 namespace lockworm::analysis {
 
 // One sampled frame: the midline from head (first) to tail (last), in the
@@ -39,6 +41,10 @@ struct GaitMetrics {
 // Arc-length weighted centroid of a midline: the centre of mass of a
 // uniform wire along it (needs >= 2 points of non-zero total length).
 Eigen::Vector2d wire_centroid(const std::vector<Eigen::Vector2d>& points);
+
+// The body's midline in the floor plane at the state's time: the ring
+// centres, head first.
+MidlineFrame midline(const physics::Model& model, const physics::State& state);
 
 GaitMetrics measure_gait(const std::vector<MidlineFrame>& frames, const Eigen::Vector2d& heading);
 

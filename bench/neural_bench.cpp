@@ -57,8 +57,7 @@ BENCHMARK(BM_NeuralStep)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMic
 // Counter rtf: simulated seconds per wall-clock second.
 #include <filesystem>
 
-#include "engine/factory.hpp"
-#include "bridge/closed_loop.hpp"
+#include "run/rig.hpp"
 
 namespace {
 
@@ -71,20 +70,23 @@ void BM_ClosedLoop(benchmark::State& st) {
     st.SkipWithError("connectome tables not found (LOCKWORM_CONNECTOME_DIR)");
     return;
   }
-  const physics::ModelParams params;
-  const physics::Model model = physics::Model::worm(params);
-  physics::Pose pose;
-  pose.side = physics::LyingSide::left;
-  physics::State state = model.initial_state(pose);
-  physics::Stepper stepper(model);
-  const neural::Circuit circuit = connectome ? neural::connectome_circuit(dir) : neural::motor_circuit();
+  // The scene a user would write: the seed body lying on its side, the
+  // circuit on one backend, wired by the run's own rig builder.
+  scene::Scene scene;
+  scene.source = "BM_ClosedLoop";
+  scene.pose.side = physics::LyingSide::left;
+  scene.neural.enabled = true;
+  scene.neural.circuit = connectome ? "connectome" : "motor-circuit";
   const char* const names[] = {"float", "hls", "rtl"};
-  const auto backend = engine::make_backend(names[kind], circuit.network, params.dt);
-  bridge::SensoryParams sp;
-  sp.stretch_gain_mV = 110.0;
-  sp.command_mV = 60.0;
-  const bridge::SensoryEncoder encoder(model, circuit, sp);
-  bridge::ClosedLoop loop(model, state, stepper, *backend, encoder, bridge::LoopSettings{1, 2000.0});
+  scene.neural.backend = names[kind];
+  scene.neural.neural_dt = scene.physics.dt;
+  const physics::ModelParams& params = scene.physics;
+  const physics::Model model = physics::Model::worm(params);
+  physics::State state = model.initial_state(scene.pose);
+  physics::Stepper stepper(model);
+  const auto rig = run::make_neural_rig(scene, model, state, stepper);
+  const neural::Circuit& circuit = rig->circuit;
+  bridge::ClosedLoop& loop = *rig->loop;
   for (int k = 0; k < 200; ++k) loop.advance();  // contacts established, circuit running
   for (auto _ : st) loop.advance();
   st.SetLabel(std::string(names[kind]) + "/" + circuit.name);

@@ -63,6 +63,9 @@ class NeuralBackend {
   // snapshot of another backend or another network size.
   virtual EngineSnapshot snapshot() const = 0;
   virtual void restore(const EngineSnapshot& snapshot) = 0;
+  // The host port of a fixed-point engine (fault injection, tracing), or
+  // nullptr for the float backend, which has none.
+  virtual hls::HostPort* host_port() { return nullptr; }
 };
 
 // A fixed-point engine (rtl or hls) behind its host port: the compiled image
@@ -89,6 +92,7 @@ class FixedPointBackend final : public NeuralBackend {
   void restore(const EngineSnapshot& snapshot) override;
 
   hls::HostPort& port() { return *port_; }
+  hls::HostPort* host_port() override { return port_.get(); }
   const hls::Formats& formats() const { return formats_; }
 
  private:

@@ -29,8 +29,7 @@ std::unique_ptr<NeuralBackend> make_backend(const std::string& name, const Netwo
 }
 
 RtlHostPort* rtl_port(NeuralBackend& backend) {
-  auto* fixed = dynamic_cast<FixedPointBackend*>(&backend);
-  return fixed ? dynamic_cast<RtlHostPort*>(&fixed->port()) : nullptr;
+  return dynamic_cast<RtlHostPort*>(backend.host_port());
 }
 
 }  // namespace lockworm::engine

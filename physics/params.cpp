@@ -20,12 +20,28 @@ ModelParams preset_physiological() {
   return p;
 }
 
-std::vector<std::string> preset_names() { return {"seed2014", "physiological"}; }
+const std::vector<Preset>& presets() {
+  // physiological: the worm lies on its side and the smoother activation
+  // needs C = 10 (docs/physics.md).
+  static const std::vector<Preset> all = {
+      {"seed2014", preset_seed2014(), LyingSide::ventral, 2000.0},
+      {"physiological", preset_physiological(), LyingSide::left, 10.0},
+  };
+  return all;
+}
 
-ModelParams preset_by_name(std::string_view name) {
-  if (name == "seed2014") return preset_seed2014();
-  if (name == "physiological") return preset_physiological();
-  throw std::invalid_argument("unknown preset '" + std::string(name) + "'; allowed: seed2014, physiological");
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  for (const Preset& p : presets()) names.push_back(p.name);
+  return names;
+}
+
+const Preset& preset_by_name(std::string_view name) {
+  for (const Preset& p : presets())
+    if (p.name == name) return p;
+  std::string allowed;
+  for (const std::string& n : preset_names()) allowed += (allowed.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown preset '" + std::string(name) + "'; allowed: " + allowed);
 }
 
 namespace {

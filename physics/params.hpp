@@ -107,9 +107,18 @@ ModelParams preset_seed2014();
 // scene's default pose for this preset), anisotropic friction, a smoother
 // activation (C = 10, see scene/scene.cpp).
 ModelParams preset_physiological();
+// A named starting point for a scene: its parameters and the scene defaults
+// that belong with them. Every preset is one entry of presets().
+struct Preset {
+  std::string name;
+  ModelParams params;
+  LyingSide lying_on = LyingSide::ventral;  // the scene's default pose
+  double drive_amplitude = 2000.0;          // the muscle driver's default (sine C, neural muscle_gain)
+};
+const std::vector<Preset>& presets();
 // By name ("seed2014", "physiological"); throws std::invalid_argument naming
 // the allowed names.
-ModelParams preset_by_name(std::string_view name);
+const Preset& preset_by_name(std::string_view name);
 std::vector<std::string> preset_names();
 
 // Throws std::invalid_argument("<field>: <value> <why>; allowed: ...") for the

@@ -13,7 +13,8 @@ namespace {
 
 constexpr const char* kFormat = "lockworm-checkpoint";
 // 2: the energy guard's scale in the body state. 3: the outputs stay in the
-// staging folder the checkpoint names; it keeps their positions only.
+// staging folder the checkpoint names; it keeps their positions only; the
+// stimuli's state by scene index and the encoder's adaptation by name.
 constexpr int kVersion = 3;
 
 nlohmann::json vec(const physics::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
@@ -80,12 +81,10 @@ nlohmann::json to_json(const bridge::LoopSnapshot& l) {
   return {{"applied", vec(l.applied)},
           {"next", vec(l.next)},
           {"steps", l.steps},
-          {"mechanical",
-           {l.mechanical.gentle_anterior_uN, l.mechanical.gentle_posterior_uN, l.mechanical.harsh_anterior_uN,
-            l.mechanical.harsh_posterior_uN}},
-          {"attractant_adapted_mM", l.attractant_adapted_mM},
-          {"temperature_adapted_C", l.temperature_adapted_C},
-          {"adapted", l.adapted},
+          {"adaptation",
+           {{"attractant_mM", l.adaptation.attractant_mM},
+            {"temperature_C", l.adaptation.temperature_C},
+            {"started", l.adaptation.started}}},
           {"impulses", impulses}};
 }
 
@@ -94,11 +93,9 @@ bridge::LoopSnapshot loop_from_json(const nlohmann::json& j) {
   l.applied = vec_from(j.at("applied"));
   l.next = vec_from(j.at("next"));
   l.steps = j.at("steps").get<std::int64_t>();
-  const nlohmann::json& m = j.at("mechanical");
-  l.mechanical = {m.at(0).get<double>(), m.at(1).get<double>(), m.at(2).get<double>(), m.at(3).get<double>()};
-  l.attractant_adapted_mM = j.at("attractant_adapted_mM").get<double>();
-  l.temperature_adapted_C = j.at("temperature_adapted_C").get<double>();
-  l.adapted = j.at("adapted").get<bool>();
+  const nlohmann::json& a = j.at("adaptation");
+  l.adaptation = {a.at("attractant_mM").get<double>(), a.at("temperature_C").get<double>(),
+                  a.at("started").get<bool>()};
   for (const nlohmann::json& p : j.at("impulses")) l.impulses.emplace_back(p.at(0).get<int>(), p.at(1).get<double>());
   return l;
 }

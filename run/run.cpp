@@ -9,6 +9,7 @@
 #include "engine/factory.hpp"
 #include "run/atomic_file.hpp"
 #include "run/checkpoint.hpp"
+#include "run/rig.hpp"
 #include "run/writer.hpp"
 #include "bridge/closed_loop.hpp"
 #include "scene/scene_model.hpp"
@@ -23,7 +24,6 @@ namespace lockworm::run {
 using scene::NeuralDriver;
 using scene::Scene;
 using scene::SceneError;
-using stimuli::TouchStimulus;
 
 namespace fs = std::filesystem;
 
@@ -34,13 +34,6 @@ void check_output_dir(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw SceneError(dir.string() + ": --out exists and is not a folder");
   if (fs::is_empty(dir) || fs::exists(dir / "summary.json")) return;
   throw SceneError(dir.string() + ": --out is a non-empty folder that is not a lockworm output; refusing to replace it");
-}
-
-analysis::MidlineFrame midline(const physics::Model& model, const physics::State& s) {
-  analysis::MidlineFrame f;
-  f.time = s.time;
-  for (const physics::Vec3& c : physics::ring_centres(model, s.x)) f.points.emplace_back(c.x(), c.y());
-  return f;
 }
 
 // The files of a run that it writes as it goes, in the staging folder.
@@ -63,48 +56,19 @@ std::vector<std::string> midline_columns(std::size_t points) {
   return c;
 }
 
-// The neural side of a run: the circuit on its backend, the encoder and the
-// closed loop, and the neuron and muscle traces.
-struct NeuralRig {
-  neural::Circuit circuit;
-  std::unique_ptr<engine::NeuralBackend> backend;
-  engine::RtlHostPort* rtl = nullptr;  // when the backend is the RTL
-  std::unique_ptr<bridge::SensoryEncoder> encoder;
-  std::unique_ptr<bridge::ClosedLoop> loop;
-};
-
+// The neural side of a run (run/rig.hpp), after the checks only a run makes.
 std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& options, const physics::Model& model,
                                     physics::State& state, physics::Stepper& stepper, const std::string& backend) {
   const NeuralDriver& nd = scene.neural;
-  auto rig = std::make_unique<NeuralRig>();
-  rig->circuit = scene_circuit(scene);  // only the senses a stimulus drives
   if (nd.fault_hang_at_step > 0 && backend == "float")
     throw SceneError(scene.source + ": driver.fault_hang_at_step: needs the rtl or hls backend (float has no engine)");
   if (!options.trace_fst.empty() && backend != "rtl")
     throw SceneError("--trace: needs the rtl backend (this run uses " + backend + ")");
-  engine::RtlOptions ro;
-  ro.trace_fst = options.trace_fst;
-  ro.tracing = false;  // configuration is not part of the window
-  rig->backend = nd.engine_formats
-                     ? engine::make_backend(backend, rig->circuit.network, nd.neural_dt, *nd.engine_formats, ro)
-                     : engine::make_backend(backend, rig->circuit.network, nd.neural_dt, ro);
-  rig->rtl = engine::rtl_port(*rig->backend);
-  bridge::SensoryParams sp;
-  sp.stretch_gain_mV = nd.stretch_gain_mV;
-  sp.command_mV = nd.command_mV;
-  sp.command = nd.command;
-  sp.senses = nd.senses;
-  rig->encoder = std::make_unique<bridge::SensoryEncoder>(model, rig->circuit, sp);
-  bridge::LoopSettings ls;
-  ls.physics_steps_per_neural_step = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));
-  ls.muscle_gain = nd.muscle_gain;
-  ls.noise_mV = scene.noise_mV;
-  ls.seed = static_cast<std::uint64_t>(scene.run.seed);
-  const stimuli::Environment& env = scene.environment;
-  const bool senses_plate = !env.sources.empty() || env.thermal.has_value();
-  rig->loop = std::make_unique<bridge::ClosedLoop>(model, state, stepper, *rig->backend, *rig->encoder, ls,
-                                                   senses_plate ? &env : nullptr);
-  return rig;
+  RigOptions ro;
+  ro.backend = backend;
+  ro.rtl.trace_fst = options.trace_fst;
+  ro.rtl.tracing = false;  // configuration is not part of the window
+  return make_neural_rig(scene, model, state, stepper, ro);
 }
 
 // One run of a scene, tick by tick. A tick is one neural step with its
@@ -128,9 +92,9 @@ class SceneRun {
     per_tick_ = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
     ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
     summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
-    active_.assign(scene.touches.size(), 0);
+    active_.assign(scene.stimuli.size(), 0);
     outputs_.push_back({"trajectory.csv", TableFormat::csv, trajectory_columns(model_.node_count())});
-    midline_points_ = midline(model_, state_).points.size();
+    midline_points_ = analysis::midline(model_, state_).points.size();
     outputs_.push_back({kMidlines, TableFormat::f64, midline_columns(midline_points_)});
     if (has_stimuli())
       outputs_.push_back({"stimuli.csv", TableFormat::csv,
@@ -162,34 +126,11 @@ class SceneRun {
     const NeuralDriver& nd = scene_.neural;
     if (rig_) {
       const double t = state_.time;
-      if (tick_ == 0) log_fields();
-      // What the touch sensors feel at this step's sample. Every onset and
-      // end is logged, even of a touch that leaves the sum unchanged (a
-      // 0 uN control).
-      const stimuli::Mechanical now = stimuli::touch_at(scene_.touches, t);
-      for (std::size_t i = 0; i < scene_.touches.size(); ++i) {
-        const TouchStimulus& s = scene_.touches[i];
-        const bool on = t >= s.time && t < s.time + s.duration;
-        if (on == (active_[i] != 0)) continue;
-        active_[i] = on;
-        const Cell row[] = {t,
-                            static_cast<std::int64_t>(i),
-                            stimuli::to_string(s.kind),
-                            on ? "on" : "off",
-                            s.kind != TouchStimulus::Kind::tap ? Cell(s.position) : Cell(),
-                            s.force_uN,
-                            Cell(),
-                            Cell()};
-        table("stimuli.csv").append(row);
-      }
-      if (!(now == touch_)) {
-        touch_ = now;
-        rig_->loop->set_mechanical(touch_);
-      }
+      log_onsets(t);
       if (rig_->rtl && !options_.trace_fst.empty())
         rig_->rtl->set_tracing(t >= options_.trace_from && t <= options_.trace_to);
       if (nd.fault_hang_at_step == tick_ + 1)
-        static_cast<engine::FixedPointBackend&>(*rig_->backend).port().arm_hang_fault();
+        rig_->backend->host_port()->arm_hang_fault();  // not float: make_rig checked it
       try {
         rig_->loop->advance();
       } catch (const hls::EngineHangError& e) {
@@ -259,9 +200,6 @@ class SceneRun {
                 {"deadline_slack_ns", summary_.deadline_slack_ns},
                 {"warned_deadline", warned_deadline_},
                 {"linear_iterations", linear_iterations_},
-                {"touch",
-                 {touch_.gentle_anterior_uN, touch_.gentle_posterior_uN, touch_.harsh_anterior_uN,
-                  touch_.harsh_posterior_uN}},
                 {"active", active_}};
     nlohmann::json tables = nlohmann::json::object();
     for (Output& o : outputs_) {
@@ -297,11 +235,8 @@ class SceneRun {
     summary_.deadline_slack_ns = r.at("deadline_slack_ns").get<double>();
     warned_deadline_ = r.at("warned_deadline").get<bool>();
     linear_iterations_ = r.at("linear_iterations").get<double>();
-    const nlohmann::json& touch = r.at("touch");
-    touch_ = {touch.at(0).get<double>(), touch.at(1).get<double>(), touch.at(2).get<double>(),
-              touch.at(3).get<double>()};
     active_ = r.at("active").get<std::vector<char>>();
-    if (active_.size() != scene_.touches.size()) throw CheckpointError(what + ": stimulus count differs from its scene");
+    if (active_.size() != scene_.stimuli.size()) throw CheckpointError(what + ": stimulus count differs from its scene");
     if (rig_) {
       rig_->loop->restore(loop_from_json(j.at("loop")));
       rig_->backend->restore(engine_from_json(j.at("engine")));
@@ -406,9 +341,7 @@ class SceneRun {
   }
 
  private:
-  bool has_stimuli() const {
-    return !scene_.touches.empty() || !scene_.environment.sources.empty() || scene_.environment.thermal.has_value();
-  }
+  bool has_stimuli() const { return !scene_.stimuli.empty(); }
 
   struct Output {
     std::string file;  // in the staging folder
@@ -426,7 +359,7 @@ class SceneRun {
   // A recorded frame: the trajectory row and the midline.
   void record_frame() {
     outputs_[0].writer->append(state_.time, std::span(state_.x.data(), static_cast<std::size_t>(state_.x.size())));
-    const analysis::MidlineFrame f = midline(model_, state_);
+    const analysis::MidlineFrame f = analysis::midline(model_, state_);
     for (std::size_t p = 0; p < f.points.size(); ++p) {
       row_[2 * p] = f.points[p].x();
       row_[2 * p + 1] = f.points[p].y();
@@ -434,18 +367,20 @@ class SceneRun {
     outputs_[1].writer->append(f.time, std::span(row_).first(2 * f.points.size()));
   }
 
-  // The plate's fields are there from the start: one "on" row each.
-  void log_fields() {
-    const stimuli::Environment& env = scene_.environment;
-    auto index = static_cast<std::int64_t>(scene_.touches.size());
-    for (const stimuli::ChemicalSource& c : env.sources) {
-      const Cell row[] = {state_.time, index++, c.repellent ? "repellent" : "attractant", "on", Cell(), Cell(),
-                          1e3 * c.at.x(), 1e3 * c.at.y()};
-      table("stimuli.csv").append(row);
-    }
-    if (env.thermal) {
-      const Cell row[] = {state_.time, index, "temperature", "on", Cell(), Cell(), 1e3 * env.thermal->at.x(),
-                          1e3 * env.thermal->at.y()};
+  // Every onset and end, logged at the sample that first sees it, even of a
+  // touch that leaves the sum unchanged (a 0 uN control); a field is on from
+  // the first sample.
+  void log_onsets(double t) {
+    const auto cell = [](const std::optional<double>& v) { return v ? Cell(*v) : Cell(); };
+    for (std::size_t i = 0; i < scene_.stimuli.size(); ++i) {
+      const stimuli::Stimulus& s = *scene_.stimuli[i];
+      const bool on = stimuli::active(s, t);
+      if (on == (active_[i] != 0)) continue;
+      active_[i] = on;
+      const std::string label = s.label();
+      const stimuli::Stimulus::LogColumns c = s.log_columns();
+      const Cell row[] = {t,           static_cast<std::int64_t>(i), label,        on ? "on" : "off",
+                          cell(c.position), cell(c.force_uN),       cell(c.x_mm), cell(c.y_mm)};
       table("stimuli.csv").append(row);
     }
   }
@@ -454,41 +389,7 @@ class SceneRun {
   // the head's ring centre, the first midline point).
   nlohmann::json responses() const {
     nlohmann::json out = nlohmann::json::array();
-    for (const TouchStimulus& s : scene_.touches) {
-      const auto latency = analysis::reversal_latency(frames_, s.time);
-      nlohmann::json r = {{"type", stimuli::to_string(s.kind)},
-                          {"time_s", s.time},
-                          {"force_uN", s.force_uN},
-                          {"reversal_latency_s", latency ? nlohmann::json(*latency) : nlohmann::json(nullptr)},
-                          // Along the body axis, forward positive, over the
-                          // stimulus and the same time just before it.
-                          {"speed_before_mm_per_s", 1e3 * analysis::axial_speed(frames_, s.time - s.duration, s.time)},
-                          {"speed_during_mm_per_s", 1e3 * analysis::axial_speed(frames_, s.time, s.time + s.duration)}};
-      if (s.kind != TouchStimulus::Kind::tap) r["position"] = s.position;
-      out.push_back(r);
-    }
-    const Eigen::Vector2d first = frames_.front().points.front(), last = frames_.back().points.front();
-    for (const stimuli::ChemicalSource& c : scene_.environment.sources) {
-      double closest = 1e300;
-      for (const analysis::MidlineFrame& f : frames_) closest = std::min(closest, (f.points.front() - c.at).norm());
-      const double d0 = (first - c.at).norm(), d1 = (last - c.at).norm();
-      out.push_back({{"type", "chemical"},
-                     {"kind", c.repellent ? "repellent" : "attractant"},
-                     {"initial_distance_mm", 1e3 * d0},
-                     {"final_distance_mm", 1e3 * d1},
-                     {"closest_distance_mm", 1e3 * closest},
-                     {"approach_mm", 1e3 * (d0 - d1)},
-                     {"initial_mM", c.concentration_mM(first)},
-                     {"final_mM", c.concentration_mM(last)}});
-    }
-    if (const auto& t = scene_.environment.thermal) {
-      const double t0 = t->temperature_C(first), t1 = t->temperature_C(last);
-      out.push_back({{"type", "temperature"},
-                     {"preferred_C", t->preferred_C},
-                     {"initial_C", t0},
-                     {"final_C", t1},
-                     {"approach_K", std::abs(t0 - t->preferred_C) - std::abs(t1 - t->preferred_C)}});
-    }
+    for (const auto& s : scene_.stimuli) out.push_back(s->response(frames_));
     return out;
   }
 
@@ -511,8 +412,7 @@ class SceneRun {
   RunSummary summary_;  // the running maxima and sums; the rest is filled in by finish()
   bool warned_deadline_ = false;
   double linear_iterations_ = 0.0;
-  stimuli::Mechanical touch_;
-  std::vector<char> active_;  // each timed stimulus on at the last sample
+  std::vector<char> active_;  // each stimulus on at the last sample
 };
 
 std::string run_backend(const Scene& scene, const RunOptions& options) {

@@ -10,12 +10,14 @@
 #include <vector>
 
 #include "engine/backend_names.hpp"
+#include "neural/neuron_models.hpp"
+#include "scene/media.hpp"
 #include "scene/obstacles.hpp"
 #include "scene/reader.hpp"
+#include "stimuli/temperature.hpp"
 
 namespace lockworm::scene {
 
-using stimuli::TouchStimulus;
 
 namespace {
 
@@ -38,8 +40,8 @@ Scene parse_scene(const json& document, const std::string& name) {
 
   {
     Reader w = top.child("worm");
-    const std::string preset = w.choice("preset", "seed2014", physics::preset_names());
-    scene.physics = physics::preset_by_name(preset);
+    const physics::Preset& preset = physics::preset_by_name(w.choice("preset", "seed2014", physics::preset_names()));
+    scene.physics = preset.params;
     physics::ModelParams& p = scene.physics;
     p.body.rings = w.integer("rings", p.body.rings, 13, 201);
     p.body.nodes_per_ring = w.integer("nodes_per_ring", p.body.nodes_per_ring, 4, 12);
@@ -54,7 +56,7 @@ Scene parse_scene(const json& document, const std::string& name) {
     scene.pose.y = 1e-3 * pos[1];
     scene.pose.heading = w.number("heading_deg", 0.0, -360.0, 360.0, "-360..360 degrees") * std::numbers::pi / 180.0;
     const std::string side =
-        w.choice("lying_on", preset == "physiological" ? "left" : "ventral", {"ventral", "left", "right"});
+        w.choice("lying_on", physics::to_string(preset.lying_on), {"ventral", "left", "right"});
     scene.pose.side = side == "left" ? physics::LyingSide::left
                       : side == "right" ? physics::LyingSide::right
                                         : physics::LyingSide::ventral;
@@ -70,24 +72,7 @@ Scene parse_scene(const json& document, const std::string& name) {
   physics::ModelParams& p = scene.physics;
   {
     Reader m = top.child("medium");
-    // agar: the plate, Coulomb friction, optional resistive-force drag.
-    // liquid: resistive-force drag from the viscosity (Gray & Hancock 1955),
-    // no plate and no net weight (a worm is nearly neutrally buoyant) unless
-    // the scene asks for them.
-    const bool liquid = m.choice("type", "agar", {"agar", "liquid"}) == "liquid";
-    p.floor = m.boolean("floor", liquid ? false : p.floor);
-    p.mu_along = m.number("mu_along", p.mu_along, 0.0, 10.0, "0..10");
-    p.mu_across = m.number("mu_across", p.mu_across, 0.0, 10.0, "0..10");
-    if (!m.boolean("gravity", !liquid)) p.gravity = physics::Vec3::Zero();
-    if (liquid) {
-      const double viscosity = m.number("viscosity_pa_s", 1e-3, 1e-5, 100.0, "1e-5..100 Pa s (water: 1e-3)");
-      const auto drag = physics::slender_body_drag(viscosity, p.body.length, p.body.radius);
-      p.drag_tangential = drag.tangential;
-      p.drag_normal = drag.normal;
-    } else {
-      p.drag_normal = m.number("drag_normal_pa_s", 0.0, 0.0, 1e3, "0..1000 Pa s per unit body length");
-      p.drag_tangential = p.drag_normal / m.number("drag_ratio", 10.0, 1.0, 1e3, "1..1000 (normal over tangential)");
-    }
+    read_medium(m, p);  // scene/media.cpp
     m.finish();
   }
   {
@@ -108,7 +93,7 @@ Scene parse_scene(const json& document, const std::string& name) {
   {
     Reader d = top.child("driver");
     const bool neural = d.choice("type", "sine", {"sine", "neural"}) == "neural";
-    const double preset_amplitude = p.preset == "physiological" ? 10.0 : 2000.0;
+    const double preset_amplitude = physics::preset_by_name(p.preset).drive_amplitude;
     if (neural) {
       NeuralDriver& nd = scene.neural;
       nd.enabled = true;
@@ -165,49 +150,14 @@ Scene parse_scene(const json& document, const std::string& name) {
       d.finish();
     }
   }
+  // Each element is read by its registered kind (stimuli/registry.cpp).
   top.objects("stimuli", [&](Reader& s, std::size_t) {
-    const std::string type =
-        s.choice("type", "touch", {"touch", "harsh_touch", "tap", "chemical", "temperature"});
-    if (type == "chemical") {
-      stimuli::ChemicalSource c;
-      c.repellent = s.choice("kind", "attractant", {"attractant", "repellent"}) == "repellent";
-      const auto xy = s.pair("at_mm", {0.0, 0.0}, 1e4, "[x, y] in mm, |x|, |y| <= 1e4");
-      c.at = 1e-3 * Eigen::Vector2d(xy[0], xy[1]);
-      c.peak_mM = s.number("peak_mM", c.peak_mM, 0.0, 1e4, "0..1e4 mM");
-      const bool gaussian = s.choice("profile", "gaussian", {"gaussian", "diffusion"}) == "gaussian";
-      c.profile = gaussian ? stimuli::ChemicalSource::Profile::gaussian : stimuli::ChemicalSource::Profile::diffusion;
-      if (gaussian) c.sigma_m = 1e-3 * s.number("sigma_mm", 1e3 * c.sigma_m, 1e-3, 1e3, "1e-3..1e3 mm");
-      else c.radius_m = 1e-3 * s.number("radius_mm", 1e3 * c.radius_m, 1e-3, 1e3, "1e-3..1e3 mm");
-      scene.environment.sources.push_back(c);
-      return;
-    }
-    if (type == "temperature") {
-      if (scene.environment.thermal) s.fail(s.key_path("type"), "a scene has at most one temperature field");
-      stimuli::ThermalGradient t;
-      const auto xy = s.pair("at_mm", {0.0, 0.0}, 1e4, "[x, y] in mm, |x|, |y| <= 1e4");
-      t.at = 1e-3 * Eigen::Vector2d(xy[0], xy[1]);
-      t.at_C = s.number("at_C", t.at_C, -20.0, 60.0, "-20..60 degrees C");
-      const auto g = s.pair("gradient_C_per_mm", {0.0, 0.0}, 100.0, "[gx, gy] in degrees C per mm, each within +-100");
-      t.gradient_C_per_m = 1e3 * Eigen::Vector2d(g[0], g[1]);
-      t.preferred_C = s.number("preferred_C", t.preferred_C, -20.0, 60.0, "-20..60 degrees C (the cultivation temperature)");
-      scene.environment.thermal = t;
-      return;
-    }
-    TouchStimulus t;
-    t.kind = type == "touch" ? TouchStimulus::Kind::gentle
-             : type == "harsh_touch" ? TouchStimulus::Kind::harsh
-                                     : TouchStimulus::Kind::tap;
-    t.time = s.number("time_s", t.time, 0.0, 1e5, "0..1e5 s");
-    t.duration = s.number("duration_s", t.kind == TouchStimulus::Kind::tap ? 0.2 : t.duration, 1e-6, 1e5,
-                          "1e-6..1e5 s");
-    if (t.kind != TouchStimulus::Kind::tap)
-      t.position = s.number("position", t.position, 0.0, 1.0, "0..1 (0 = head, 1 = tail)");
-    const double force = t.kind == TouchStimulus::Kind::harsh ? 100.0 : t.force_uN;
-    t.force_uN = s.number("force_uN", force, 0.0, 1e4, "0..10000 uN");
-    scene.touches.push_back(t);
+    std::shared_ptr<const stimuli::Stimulus> stimulus = stimuli::read_stimulus(s);
+    if (stimulus->type() == "temperature" && stimuli::find_stimulus<stimuli::ThermalGradient>(scene.stimuli))
+      s.fail(s.key_path("type"), "a scene has at most one temperature field");
+    scene.stimuli.push_back(std::move(stimulus));
   });
-  if ((!scene.touches.empty() || !scene.environment.sources.empty() || scene.environment.thermal) &&
-      !scene.neural.enabled)
+  if (!scene.stimuli.empty() && !scene.neural.enabled)
     top.fail("stimuli", "stimuli are sensed by neurons; they need driver.type \"neural\"");
   {
     // Per neuron or class: the model and parameters that replace the
@@ -224,8 +174,7 @@ Scene parse_scene(const json& document, const std::string& name) {
         overrides.fail(overrides.key_path(who),
                        "sets nothing; allowed: model, capacitance_pF, leak_nS, rest_mV, on_mV, off_mV");
       if (o.has("model"))
-        ov.model = o.choice("model", "graded", {"graded", "bistable"}) == "graded" ? neural::NeuronModel::graded
-                                                                                    : neural::NeuronModel::bistable;
+        ov.model = neural::neuron_model(o.choice("model", "graded", neural::neuron_model_names()));
       ov.capacitance_pF = o.optional_number("capacitance_pF", 1e-3, 1e4, "1e-3..1e4 pF");
       ov.leak_nS = o.optional_number("leak_nS", 0.0, 1e4, "0..1e4 nS");
       ov.rest_mV = o.optional_number("rest_mV", -128.0, 127.0, "-128..127 mV");

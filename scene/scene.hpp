@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "neural/circuits.hpp"
-#include "stimuli/touch.hpp"
+#include "stimuli/stimulus.hpp"
 #include "hls/lw_formats.hpp"
 #include "physics/body.hpp"
 #include "physics/params.hpp"
@@ -58,8 +58,7 @@ struct Scene {
   physics::SineDriverParams driver;
   NeuralDriver neural;
   RunSettings run;
-  std::vector<stimuli::TouchStimulus> touches;  // stimuli[] of type touch, harsh_touch and tap
-  stimuli::Environment environment;     // stimuli[] of type chemical and temperature
+  stimuli::StimulusList stimuli;  // stimuli[], in scene order, each of a registered kind
   std::vector<neural::NeuronOverride> neuron_overrides;  // neurons.overrides
   double noise_mV = 0.0;                                  // neurons.noise_mV
   nlohmann::json resolved;  // the scene with every default filled in

@@ -1,5 +1,6 @@
 #include "scene/scene_model.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -9,8 +10,6 @@
 #include "physics/model.hpp"
 
 namespace lockworm::scene {
-
-using stimuli::TouchStimulus;
 
 namespace fs = std::filesystem;
 
@@ -46,28 +45,8 @@ neural::Circuit scene_circuit(const Scene& scene) {
 
 std::array<bool, neural::kSenseCount> driven_senses(const Scene& scene) {
   std::array<bool, neural::kSenseCount> on{};
-  const auto set = [&](neural::Sense s) { on[static_cast<std::size_t>(s)] = true; };
-  for (const TouchStimulus& t : scene.touches) {
-    const bool anterior = t.position < 0.5;
-    switch (t.kind) {
-      case TouchStimulus::Kind::gentle:
-        set(anterior ? neural::Sense::gentle_touch_anterior : neural::Sense::gentle_touch_posterior);
-        break;
-      case TouchStimulus::Kind::harsh:
-        set(anterior ? neural::Sense::harsh_touch_anterior : neural::Sense::harsh_touch_posterior);
-        break;
-      case TouchStimulus::Kind::tap:
-        set(neural::Sense::gentle_touch_anterior);
-        set(neural::Sense::gentle_touch_posterior);
-        break;
-    }
-  }
-  if (scene.environment.has_attractant()) {
-    set(neural::Sense::attractant_rise);
-    set(neural::Sense::attractant_fall);
-  }
-  if (scene.environment.has_repellent()) set(neural::Sense::repellent);
-  if (scene.environment.thermal) set(neural::Sense::warmth);
+  for (const auto& stimulus : scene.stimuli)
+    for (const neural::Sense s : stimulus->senses()) on[static_cast<std::size_t>(s)] = true;
   return on;
 }
 
@@ -144,8 +123,14 @@ std::vector<std::string> explain_scene(const Scene& scene) {
     line(std::string("sense: ") + neural::to_string(sense), s);
     s.str("");
   }
-  s << scene.touches.size() << " timed (touch, harsh touch, tap), " << scene.environment.sources.size()
-    << " chemical sources, " << (scene.environment.thermal ? "a" : "no") << " temperature field";
+  // How many of each registered kind, in registry order.
+  std::string kinds;
+  for (const stimuli::StimulusKind& k : stimuli::stimulus_kinds()) {
+    const auto n = std::count_if(scene.stimuli.begin(), scene.stimuli.end(),
+                                 [&](const auto& st) { return st->type() == k.type; });
+    if (n > 0) kinds += (kinds.empty() ? "" : ", ") + std::to_string(n) + " " + k.type;
+  }
+  s << (kinds.empty() ? "none" : kinds);
   if (circuit.sensors.empty()) s << "; no sensory channel";
   line("stimuli", s);
   s.str("");

@@ -11,7 +11,7 @@
 #include <optional>
 #include <sstream>
 
-#include "engine/factory.hpp"
+#include "run/rig.hpp"
 #include "hls/lw_host_port.hpp"
 #include "bridge/closed_loop.hpp"
 #include "scene/scene_model.hpp"
@@ -171,13 +171,6 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-analysis::MidlineFrame midline(const physics::Model& model, const physics::State& s) {
-  analysis::MidlineFrame f;
-  f.time = s.time;
-  for (const physics::Vec3& c : physics::ring_centres(model, s.x)) f.points.emplace_back(c.x(), c.y());
-  return f;
-}
-
 // Curvature (times body length) at fixed fractions of the arc length, by
 // linear interpolation between the interior midline points: a
 // resolution-independent kymograph row.
@@ -208,24 +201,19 @@ Trace run_setting(const scene::Scene& scene, const Knobs& knobs, double duration
   const physics::Model model = physics::Model::worm(scene.physics);
   physics::State state = model.initial_state(scene.pose);
   physics::Stepper stepper(model);
-  // The study's scenes have no stimuli: the sensory channels feel nothing.
-  const neural::Circuit circuit = scene::scene_circuit(scene);
+  run::RigOptions options;
+  options.backend = knobs.backend;
+  options.formats = knobs.formats;
+  const auto rig = run::make_neural_rig(scene, model, state, stepper, options);
   const scene::NeuralDriver& nd = scene.neural;
-  const auto backend = knobs.formats ? engine::make_backend(knobs.backend, circuit.network, nd.neural_dt, *knobs.formats)
-                                     : engine::make_backend(knobs.backend, circuit.network, nd.neural_dt);
-  bridge::SensoryParams sp;
-  sp.stretch_gain_mV = nd.stretch_gain_mV;
-  sp.command_mV = nd.command_mV;
-  sp.command = nd.command;
-  const bridge::SensoryEncoder encoder(model, circuit, sp);
-  const int per_tick = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));
-  bridge::ClosedLoop loop(model, state, stepper, *backend, encoder, bridge::LoopSettings{per_tick, nd.muscle_gain});
+  engine::NeuralBackend* const backend = rig->backend.get();
+  bridge::ClosedLoop& loop = *rig->loop;
   const auto ticks = static_cast<std::int64_t>(std::llround(duration / nd.neural_dt));
   const auto ticks_per_sample = static_cast<std::int64_t>(std::llround(kSamplePeriod / nd.neural_dt));
 
   Trace t;
   auto sample = [&] {
-    t.frames.push_back(midline(model, state));
+    t.frames.push_back(analysis::midline(model, state));
     t.kymograph.push_back(kymograph_row(t.frames.back().points, scene.physics.body.length));
     std::vector<double> v(static_cast<std::size_t>(backend->neuron_count()));
     for (int i = 0; i < backend->neuron_count(); ++i) v[static_cast<std::size_t>(i)] = backend->potential_mV(i);

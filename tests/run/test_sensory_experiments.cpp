@@ -12,12 +12,12 @@
 
 #include "run/run.hpp"
 #include "scene/scene.hpp"
+#include "stimuli/chemical.hpp"
 #include "physics/model.hpp"
 
-namespace lockworm::bridge {
+namespace lockworm::run {
 
 using namespace lockworm::scene;
-using namespace lockworm::run;
 using namespace lockworm::stimuli;
 using namespace lockworm::analysis;
 
@@ -125,7 +125,9 @@ TEST(SensoryExperiments, ChemotaxisPlateSensesTheGradientAndReportsTheApproach) 
   std::printf("chemotaxis: %s\n", r.dump().c_str());
 
   const Scene scene = parse_scene(doc, "chemotaxis.json");
-  const stimuli::ChemicalSource& source = scene.environment.sources.at(0);
+  const auto* found = stimuli::find_stimulus<stimuli::ChemicalSource>(scene.stimuli);
+  ASSERT_NE(found, nullptr);
+  const stimuli::ChemicalSource& source = *found;
   const physics::Model model = physics::Model::worm(scene.physics);
   const auto& head_ring = model.geometry().rings.front();
   const int around = model.geometry().surface_nodes_per_ring;
@@ -175,4 +177,4 @@ TEST(SensoryExperiments, ChemotaxisPlateSensesTheGradientAndReportsTheApproach) 
 }
 
 }  // namespace
-}  // namespace lockworm::bridge
+}  // namespace lockworm::run

@@ -11,6 +11,8 @@
 #include "engine/backend.hpp"
 #include "scene/scene.hpp"
 #include "scene/scene_model.hpp"
+#include "stimuli/chemical.hpp"
+#include "stimuli/temperature.hpp"
 #include "stimuli/touch.hpp"
 #include "analysis/responses.hpp"
 
@@ -77,28 +79,40 @@ TEST(Ablate, AnUnknownNameIsAnError) {
   EXPECT_THROW(neural::ablate(c, {"AV"}), neural::NetworkError);
 }
 
+// The exposure of a list of stimuli at time t (the nose plays no part in touch).
+stimuli::Exposure touch_at(const stimuli::StimulusList& list, double t) { return stimuli::exposure(list, {t, 0.0, {}}); }
+
+stimuli::StimulusList touches(std::initializer_list<stimuli::TouchStimulus> list) {
+  stimuli::StimulusList out;
+  for (const auto& t : list) out.push_back(std::make_shared<stimuli::TouchStimulus>(t));
+  return out;
+}
+
 TEST(Touch, ForcesAddUpByHalfWhileActive) {
   using K = stimuli::TouchStimulus::Kind;
-  const std::vector<stimuli::TouchStimulus> t{
-      {K::gentle, 1.0, 0.5, 0.1, 2.0}, {K::gentle, 1.2, 1.0, 0.3, 1.0}, {K::gentle, 1.0, 2.0, 0.9, 4.0}};
-  EXPECT_EQ(stimuli::touch_at(t, 0.99).gentle_anterior_uN, 0.0);
-  EXPECT_EQ(stimuli::touch_at(t, 1.0).gentle_anterior_uN, 2.0);
-  EXPECT_EQ(stimuli::touch_at(t, 1.3).gentle_anterior_uN, 3.0);
-  EXPECT_EQ(stimuli::touch_at(t, 1.5).gentle_anterior_uN, 1.0) << "the first touch ends at 1.5 (half-open)";
-  EXPECT_EQ(stimuli::touch_at(t, 1.5).gentle_posterior_uN, 4.0);
-  EXPECT_EQ(stimuli::touch_at(t, 3.0).gentle_posterior_uN, 0.0);
+  const auto t = touches({{K::gentle, 1.0, 0.5, 0.1, 2.0}, {K::gentle, 1.2, 1.0, 0.3, 1.0}, {K::gentle, 1.0, 2.0, 0.9, 4.0}});
+  EXPECT_EQ(touch_at(t, 0.99).gentle_anterior_uN, 0.0);
+  EXPECT_EQ(touch_at(t, 1.0).gentle_anterior_uN, 2.0);
+  EXPECT_EQ(touch_at(t, 1.3).gentle_anterior_uN, 3.0);
+  EXPECT_EQ(touch_at(t, 1.5).gentle_anterior_uN, 1.0) << "the first touch ends at 1.5 (half-open)";
+  EXPECT_EQ(touch_at(t, 1.5).gentle_posterior_uN, 4.0);
+  EXPECT_EQ(touch_at(t, 3.0).gentle_posterior_uN, 0.0);
 }
 
 // Harsh touch reaches FLP/PVD only; a tap every gentle touch neuron.
 TEST(Touch, HarshTouchAndTapReachTheirOwnSenses) {
   using K = stimuli::TouchStimulus::Kind;
-  const std::vector<stimuli::TouchStimulus> t{
-      {K::harsh, 0.0, 1.0, 0.1, 100.0}, {K::harsh, 0.0, 1.0, 0.8, 50.0}, {K::tap, 0.5, 0.01, 0.0, 3.0}};
-  const stimuli::Mechanical harsh = stimuli::touch_at(t, 0.2);
-  EXPECT_EQ(harsh, (stimuli::Mechanical{0.0, 0.0, 100.0, 50.0}));
-  const stimuli::Mechanical tap = stimuli::touch_at(t, 0.505);
-  EXPECT_EQ(tap, (stimuli::Mechanical{3.0, 3.0, 100.0, 50.0}));
-  EXPECT_EQ(stimuli::touch_at(t, 0.52), harsh) << "the tap lasts 10 ms";
+  const auto t = touches({{K::harsh, 0.0, 1.0, 0.1, 100.0}, {K::harsh, 0.0, 1.0, 0.8, 50.0}, {K::tap, 0.5, 0.01, 0.0, 3.0}});
+  const auto mechanical = [](double ga, double gp, double ha, double hp) {
+    stimuli::Exposure e;
+    e.gentle_anterior_uN = ga, e.gentle_posterior_uN = gp, e.harsh_anterior_uN = ha, e.harsh_posterior_uN = hp;
+    return e;
+  };
+  const stimuli::Exposure harsh = touch_at(t, 0.2);
+  EXPECT_EQ(harsh, mechanical(0.0, 0.0, 100.0, 50.0));
+  const stimuli::Exposure tap = touch_at(t, 0.505);
+  EXPECT_EQ(tap, mechanical(3.0, 3.0, 100.0, 50.0));
+  EXPECT_EQ(touch_at(t, 0.52), harsh) << "the tap lasts 10 ms";
 }
 
 // The plate's fields against their formulas at chosen points.
@@ -116,13 +130,11 @@ TEST(Environment, ProfilesMatchTheirFormulas) {
   EXPECT_EQ(d.concentration_mM({1e-3, 0.0}), 2.0) << "at the source itself";
   EXPECT_EQ(d.concentration_mM({1.4e-3, 0.0}), 2.0) << "inside its radius";
   EXPECT_NEAR(d.concentration_mM({3e-3, 0.0}), 2.0 * 0.25, 1e-15) << "1/r outside";
-  stimuli::Environment env;
-  env.sources = {g, d};
-  env.sources[1].repellent = true;
-  EXPECT_TRUE(env.has_attractant());
-  EXPECT_TRUE(env.has_repellent());
-  EXPECT_DOUBLE_EQ(env.attractant_mM({1e-3, 0.0}), 2.0);
-  EXPECT_DOUBLE_EQ(env.repellent_mM({3e-3, 0.0}), 0.5);
+  d.repellent = true;
+  const stimuli::StimulusList env{std::make_shared<stimuli::ChemicalSource>(g),
+                                  std::make_shared<stimuli::ChemicalSource>(d)};
+  EXPECT_DOUBLE_EQ(stimuli::exposure(env, {0.0, 0.0, {1e-3, 0.0}}).attractant_mM, 2.0);
+  EXPECT_DOUBLE_EQ(stimuli::exposure(env, {0.0, 0.0, {3e-3, 0.0}}).repellent_mM, 0.5);
   stimuli::ThermalGradient th;
   th.at = {1e-3, 1e-3};
   th.at_C = 20.0;
@@ -158,9 +170,11 @@ TEST(SceneStimuli, KeysAreCheckedAndResolved) {
   const auto base = nlohmann::json::parse(R"({"driver": {"type": "neural", "ablate": ["AVB"]},
       "stimuli": [{"type": "touch", "time_s": 1.5, "position": 0.2}]})");
   const scene::Scene s = scene::parse_scene(base, "t.json");
-  ASSERT_EQ(s.touches.size(), 1u);
-  EXPECT_EQ(s.touches[0].time, 1.5);
-  EXPECT_EQ(s.touches[0].force_uN, 1.0);
+  ASSERT_EQ(s.stimuli.size(), 1u);
+  const auto* touch = stimuli::find_stimulus<stimuli::TouchStimulus>(s.stimuli);
+  ASSERT_NE(touch, nullptr);
+  EXPECT_EQ(touch->time, 1.5);
+  EXPECT_EQ(touch->force_uN, 1.0);
   EXPECT_EQ(s.resolved["stimuli"][0]["duration_s"], 1.0);
   EXPECT_EQ(s.neural.ablate, std::vector<std::string>{"AVB"});
 
@@ -207,19 +221,19 @@ TEST(Senses, LevelsFollowTheirDefinitionsAtTheNose) {
   auto backend = engine::make_float_backend(circuit.network, params.dt);
   bridge::SensoryParams sp;
   sp.senses.adaptation_tau_s = 0.01;  // ten steps
-  const bridge::SensoryEncoder encoder(model, circuit, sp);
-  stimuli::Environment env;
+  bridge::SensoryEncoder encoder(model, circuit, sp);
   stimuli::ChemicalSource food;
   food.at = {3e-3, 0.0};
   stimuli::ChemicalSource copper;
   copper.repellent = true;
   copper.profile = stimuli::ChemicalSource::Profile::diffusion;
   copper.at = {-2e-3, 1e-3};
-  env.sources = {food, copper};
   stimuli::ThermalGradient heat;
   heat.gradient_C_per_m = {1000.0, 0.0};  // 1 C/mm, warmer ahead
   heat.preferred_C = 15.0;                // the worm is above it
-  env.thermal = heat;
+  const stimuli::StimulusList env{std::make_shared<stimuli::ChemicalSource>(food),
+                                  std::make_shared<stimuli::ChemicalSource>(copper),
+                                  std::make_shared<stimuli::ThermalGradient>(heat)};
   bridge::ClosedLoop loop(model, state, stepper, *backend, encoder, {}, &env);
   const int asel = circuit.network.find("ASEL"), aser = circuit.network.find("ASER");
   double c_lag = 0.0, t_lag = 0.0;
@@ -266,18 +280,22 @@ TEST(Scene, ChemicalAndTemperatureStimuliParse) {
                   {"type": "harsh_touch", "time_s": 1, "position": 0.8},
                   {"type": "tap", "time_s": 2}]})"),
                                               "t.json");
-  ASSERT_EQ(s.environment.sources.size(), 2u);
-  EXPECT_EQ(s.environment.sources[0].at, Eigen::Vector2d(2e-3, -1e-3));
-  EXPECT_DOUBLE_EQ(s.environment.sources[0].sigma_m, 0.5e-3);
-  EXPECT_TRUE(s.environment.sources[1].repellent);
-  EXPECT_EQ(s.environment.sources[1].profile, stimuli::ChemicalSource::Profile::diffusion);
-  ASSERT_TRUE(s.environment.thermal.has_value());
-  EXPECT_DOUBLE_EQ(s.environment.thermal->gradient_C_per_m.y(), 500.0);
+  ASSERT_EQ(s.stimuli.size(), 5u);
+  const auto& source0 = dynamic_cast<const stimuli::ChemicalSource&>(*s.stimuli[0]);
+  const auto& source1 = dynamic_cast<const stimuli::ChemicalSource&>(*s.stimuli[1]);
+  EXPECT_EQ(source0.at, Eigen::Vector2d(2e-3, -1e-3));
+  EXPECT_DOUBLE_EQ(source0.sigma_m, 0.5e-3);
+  EXPECT_TRUE(source1.repellent);
+  EXPECT_EQ(source1.profile, stimuli::ChemicalSource::Profile::diffusion);
+  const auto* thermal = stimuli::find_stimulus<stimuli::ThermalGradient>(s.stimuli);
+  ASSERT_NE(thermal, nullptr);
+  EXPECT_DOUBLE_EQ(thermal->gradient_C_per_m.y(), 500.0);
   EXPECT_EQ(s.neural.senses.attractant_mV_per_mM, 50.0);
-  ASSERT_EQ(s.touches.size(), 2u);
-  EXPECT_EQ(s.touches[0].kind, stimuli::TouchStimulus::Kind::harsh);
-  EXPECT_EQ(s.touches[0].force_uN, 100.0) << "harsh touch defaults to a wire pick's force";
-  EXPECT_EQ(s.touches[1].kind, stimuli::TouchStimulus::Kind::tap);
+  const auto& touch0 = dynamic_cast<const stimuli::TouchStimulus&>(*s.stimuli[3]);
+  const auto& touch1 = dynamic_cast<const stimuli::TouchStimulus&>(*s.stimuli[4]);
+  EXPECT_EQ(touch0.kind, stimuli::TouchStimulus::Kind::harsh);
+  EXPECT_EQ(touch0.force_uN, 100.0) << "harsh touch defaults to a wire pick's force";
+  EXPECT_EQ(touch1.kind, stimuli::TouchStimulus::Kind::tap);
   EXPECT_EQ(s.resolved["stimuli"][4]["duration_s"], 0.2);
   EXPECT_FALSE(s.resolved["stimuli"][4].contains("position")) << "a tap has no position";
 

@@ -68,7 +68,7 @@ LoopResult run_loop(const LoopCase& c) {
   SensoryParams sp;
   sp.stretch_gain_mV = c.stretch_gain_mV;
   sp.command_mV = c.command_mV;
-  const SensoryEncoder encoder(model, circuit, sp);
+  SensoryEncoder encoder(model, circuit, sp);
   ClosedLoop loop(model, state, stepper, *engine, encoder, LoopSettings{1, c.muscle_gain});
   LoopResult r;
   r.e0 = physics::kinetic_energy(model, state.v) + physics::potential_energy(model, state.x, state.theta);
