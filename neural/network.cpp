@@ -59,7 +59,69 @@ int Network::find(const std::string& name) const {
   return -1;
 }
 
+// The messages are the ones every backend gives (compile() calls this first).
+void validate(const Network& net, double dt_s) {
+  const int n = static_cast<int>(net.neurons.size());
+  const auto finite = [](double x, const std::string& what) {
+    if (!std::isfinite(x)) throw NetworkError(what + " must be finite, got " + fmt(x));
+  };
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw NetworkError("neural dt must be positive, got " + fmt(dt_s));
+  if (net.muscle_count < 0)
+    throw NetworkError("muscle_count = " + std::to_string(net.muscle_count) + "; must be >= 0");
+  finite(net.excitatory_reversal_mV, "excitatory_reversal_mV");
+  finite(net.inhibitory_reversal_mV, "inhibitory_reversal_mV");
+  finite(net.sigmoid_half_mV, "sigmoid_half_mV");
+  if (!(net.muscle_tau_s > 0.0) || !std::isfinite(net.muscle_tau_s))
+    throw NetworkError("muscle_tau_s must be positive, got " + fmt(net.muscle_tau_s));
+  if (!(net.theta_max >= 0.0) || !std::isfinite(net.theta_max))
+    throw NetworkError("theta_max must be >= 0, got " + fmt(net.theta_max));
+  if (!(net.sigmoid_slope_mV > 0.0) || !std::isfinite(net.sigmoid_slope_mV))
+    throw NetworkError("sigmoid_slope_mV must be positive, got " + fmt(net.sigmoid_slope_mV));
+
+  for (const Neuron& nr : net.neurons) {
+    const std::string who = "neuron " + nr.name;
+    if (!(nr.capacitance_pF > 0.0) || !std::isfinite(nr.capacitance_pF))
+      throw NetworkError(who + ": capacitance_pF must be positive");
+    if (!(nr.leak_nS >= 0.0) || !std::isfinite(nr.leak_nS)) throw NetworkError(who + ": leak_nS must be >= 0");
+    finite(nr.rest_mV, who + ": rest_mV");
+    if (!std::isnan(nr.initial_mV)) finite(nr.initial_mV, who + ": initial_mV");
+    if (nr.model == NeuronModel::bistable) {
+      finite(nr.on_mV, who + ": on_mV");
+      finite(nr.off_mV, who + ": off_mV");
+      if (!(nr.off_mV < nr.on_mV))
+        throw NetworkError(who + ": bistable needs off_mV < on_mV (got " + fmt(nr.off_mV) + " >= " +
+                           fmt(nr.on_mV) + ")");
+    }
+  }
+  const auto check_index = [n](int i, const std::string& what) {
+    if (i < 0 || i >= n)
+      throw NetworkError(what + " refers to neuron index " + std::to_string(i) + "; allowed 0 .. " +
+                         std::to_string(n - 1));
+  };
+  for (const ChemicalSynapse& syn : net.chemical) {
+    check_index(syn.pre, "chemical synapse");
+    check_index(syn.post, "chemical synapse");
+    if (!(syn.conductance_nS >= 0.0) || !std::isfinite(syn.conductance_nS))
+      throw NetworkError("synapse " + net.neurons[static_cast<std::size_t>(syn.pre)].name + " -> " +
+                         net.neurons[static_cast<std::size_t>(syn.post)].name + ": conductance must be >= 0");
+  }
+  for (const GapJunction& gap : net.gap) {
+    check_index(gap.a, "gap junction");
+    check_index(gap.b, "gap junction");
+    if (!(gap.conductance_nS >= 0.0) || !std::isfinite(gap.conductance_nS))
+      throw NetworkError("gap junction: conductance must be >= 0");
+  }
+  for (const NeuromuscularJunction& j : net.muscle) {
+    check_index(j.neuron, "neuromuscular junction");
+    if (j.muscle < 0 || j.muscle >= net.muscle_count)
+      throw NetworkError("neuromuscular junction refers to muscle index " + std::to_string(j.muscle) +
+                         "; allowed 0 .. " + std::to_string(net.muscle_count - 1));
+    finite(j.weight, "neuromuscular junction " + net.neurons[static_cast<std::size_t>(j.neuron)].name + ": weight");
+  }
+}
+
 CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) {
+  validate(net, dt_s);
   if (!hls::formats_allowed(f))
     throw NetworkError("engine formats " + hls::format_name(f) + " are outside the allowed v_frac " +
                        std::to_string(hls::kVFracMin) + ".." + std::to_string(hls::kVFracMax) + ", k_frac " +
@@ -76,7 +138,6 @@ CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) 
   if (net.muscle_count < 0 || net.muscle_count > hls::kMaxMuscles)
     throw NetworkError("muscle_count = " + std::to_string(net.muscle_count) + "; allowed 0 .. " +
                        std::to_string(hls::kMaxMuscles));
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw NetworkError("neural dt must be positive, got " + fmt(dt_s));
   const std::string dt_hint = "; use a smaller neural dt (now " + fmt(dt_s) + " s)";
 
   CompiledNetwork out{std::make_unique<hls::EngineConfig>(), std::make_unique<hls::EngineState>(), 0, f};
@@ -86,12 +147,8 @@ CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) 
   c.n_muscles = static_cast<uint16_t>(net.muscle_count);
   c.e_exc = checked_v(net.excitatory_reversal_mV, "excitatory_reversal_mV");
   c.e_inh = checked_v(net.inhibitory_reversal_mV, "inhibitory_reversal_mV");
-  if (!(net.muscle_tau_s > 0.0)) throw NetworkError("muscle_tau_s must be positive, got " + fmt(net.muscle_tau_s));
   c.muscle_alpha = checked_k(dt_s / net.muscle_tau_s, "muscle dt/tau", dt_hint);
-  if (net.theta_max < 0.0) throw NetworkError("theta_max must be >= 0, got " + fmt(net.theta_max));
   c.theta_max = checked_k(net.theta_max, "theta_max", "");
-  if (!(net.sigmoid_slope_mV > 0.0))
-    throw NetworkError("sigmoid_slope_mV must be positive, got " + fmt(net.sigmoid_slope_mV));
 
   // The activation table: s at the centre of each 1-LSB-of-index bin of V.
   const double bin_mV = std::ldexp(1.0, f.v_width() - hls::kSigBits) / v_scale(f);  // 1 mV at every v_frac
@@ -103,15 +160,11 @@ CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) 
   for (int i = 0; i < n; ++i) {
     const Neuron& nr = net.neurons[static_cast<std::size_t>(i)];
     const std::string who = "neuron " + nr.name;
-    if (!(nr.capacitance_pF > 0.0)) throw NetworkError(who + ": capacitance_pF must be positive");
-    if (nr.leak_nS < 0.0) throw NetworkError(who + ": leak_nS must be >= 0");
     c.k_leak[i] = checked_k(gain(nr.leak_nS, nr.capacitance_pF, dt_s), who + ": leak gain dt*gL/C", dt_hint);
     c.e_leak[i] = checked_v(nr.rest_mV, who + ": rest_mV");
     c.type[i] = nr.model == NeuronModel::bistable ? 1 : 0;
     c.v_on[i] = checked_v(nr.on_mV, who + ": on_mV");
     c.v_off[i] = checked_v(nr.off_mV, who + ": off_mV");
-    if (nr.model == NeuronModel::bistable && nr.off_mV >= nr.on_mV)
-      throw NetworkError(who + ": bistable needs off_mV < on_mV (got " + fmt(nr.off_mV) + " >= " + fmt(nr.on_mV) + ")");
     s.v[i] = std::isnan(nr.initial_mV) ? c.e_leak[i] : checked_v(nr.initial_mV, who + ": initial_mV");
     s.on[i] = nr.model == NeuronModel::bistable && nr.initially_on ? 1 : 0;
   }
@@ -120,16 +173,9 @@ CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) 
   // then its gap partners in list order.
   std::vector<std::vector<uint32_t>> rows(static_cast<std::size_t>(n));
   std::vector<double> row_gain(static_cast<std::size_t>(n), 0.0);
-  const auto check_index = [n](int i, const std::string& what) {
-    if (i < 0 || i >= n) throw NetworkError(what + " refers to neuron index " + std::to_string(i) + "; allowed 0 .. " +
-                                            std::to_string(n - 1));
-  };
   for (const ChemicalSynapse& syn : net.chemical) {
-    check_index(syn.pre, "chemical synapse");
-    check_index(syn.post, "chemical synapse");
     const Neuron& post = net.neurons[static_cast<std::size_t>(syn.post)];
     const std::string who = "synapse " + net.neurons[static_cast<std::size_t>(syn.pre)].name + " -> " + post.name;
-    if (syn.conductance_nS < 0.0) throw NetworkError(who + ": conductance must be >= 0");
     const double k = gain(syn.conductance_nS, post.capacitance_pF, dt_s);
     const int kind = syn.cls == SynapseClass::inhibitory ? hls::kKindInh : hls::kKindExc;
     rows[static_cast<std::size_t>(syn.post)].push_back(
@@ -137,9 +183,6 @@ CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) 
     row_gain[static_cast<std::size_t>(syn.post)] += k;
   }
   for (const GapJunction& gap : net.gap) {
-    check_index(gap.a, "gap junction");
-    check_index(gap.b, "gap junction");
-    if (gap.conductance_nS < 0.0) throw NetworkError("gap junction: conductance must be >= 0");
     for (const auto& [self, other] : {std::pair{gap.a, gap.b}, std::pair{gap.b, gap.a}}) {
       const Neuron& nr = net.neurons[static_cast<std::size_t>(self)];
       const std::string who = "gap junction " + nr.name + " - " + net.neurons[static_cast<std::size_t>(other)].name;
@@ -151,10 +194,6 @@ CompiledNetwork compile(const Network& net, double dt_s, const hls::Formats& f) 
   }
   std::vector<std::vector<uint32_t>> muscle_rows(static_cast<std::size_t>(net.muscle_count));
   for (const NeuromuscularJunction& j : net.muscle) {
-    check_index(j.neuron, "neuromuscular junction");
-    if (j.muscle < 0 || j.muscle >= net.muscle_count)
-      throw NetworkError("neuromuscular junction refers to muscle index " + std::to_string(j.muscle) +
-                         "; allowed 0 .. " + std::to_string(net.muscle_count - 1));
     const std::string who = "neuromuscular junction " + net.neurons[static_cast<std::size_t>(j.neuron)].name;
     muscle_rows[static_cast<std::size_t>(j.muscle)].push_back(
         hls::make_entry(f, hls::kKindExc, j.neuron, checked_k(j.weight, who + ": weight", "")));

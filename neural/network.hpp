@@ -86,6 +86,15 @@ struct CompiledNetwork {
   int saturating_targets = 0;  // neurons whose summed per-step gains exceed K (their sums saturate)
   hls::Formats formats;
 };
+// NetworkError naming the neuron, synapse or field when the network is not
+// physically meaningful at step dt_s: bad indices, non-positive dt,
+// capacitance, tau or sigmoid slope, negative conductances, theta_max < 0,
+// off >= on for a bistable neuron, non-finite values. Every backend checks
+// this; compile() also checks what the fixed formats can hold, which the
+// float reference deliberately does not (it is used to study the engine near
+// and past its formats' limits).
+void validate(const Network& network, double dt_s);
+
 CompiledNetwork compile(const Network& network, double dt_s, const hls::Formats& formats = hls::kDefaultFormats);
 
 // Conversions between physical values and the engine's formats (round to
