@@ -12,10 +12,9 @@
 #include "run/run.hpp"
 #include "scene/scene.hpp"
 
-namespace lockworm::bridge {
+namespace lockworm::run {
 
 using namespace lockworm::scene;
-using namespace lockworm::run;
 using namespace lockworm::stimuli;
 using namespace lockworm::analysis;
 
@@ -312,4 +311,4 @@ TEST(Checkpoint, PathIsBesideTheOutputFolder) {
 }
 
 }  // namespace
-}  // namespace lockworm::bridge
+}  // namespace lockworm::run

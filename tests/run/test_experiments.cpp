@@ -11,10 +11,9 @@
 #include "run/run.hpp"
 #include "scene/scene.hpp"
 
-namespace lockworm::bridge {
+namespace lockworm::run {
 
 using namespace lockworm::scene;
-using namespace lockworm::run;
 using namespace lockworm::stimuli;
 using namespace lockworm::analysis;
 
@@ -120,4 +119,4 @@ TEST(Experiments, CrawlsThroughPillarsWithoutPassingThroughThem) {
 }
 
 }  // namespace
-}  // namespace lockworm::bridge
+}  // namespace lockworm::run

@@ -11,9 +11,8 @@
 
 #include "run/wcon.hpp"
 
-namespace lockworm::bridge {
+namespace lockworm::run {
 
-using namespace lockworm::run;
 using namespace lockworm::analysis;
 
 namespace {
@@ -63,4 +62,4 @@ TEST(Wcon, FileHasUnitsOneTrackAndFullMidlines) {
 }
 
 }  // namespace
-}  // namespace lockworm::bridge
+}  // namespace lockworm::run

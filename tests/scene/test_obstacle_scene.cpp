@@ -11,9 +11,8 @@
 #include "scene/scene_model.hpp"
 #include "physics/integrator.hpp"
 
-namespace lockworm::bridge {
+namespace lockworm::scene {
 
-using namespace lockworm::scene;
 using namespace lockworm::stimuli;
 
 namespace {
@@ -171,4 +170,4 @@ TEST(ObstacleScene, LiquidSceneSolvesPillarContactsWithoutAFloor) {
 }
 
 }  // namespace
-}  // namespace lockworm::bridge
+}  // namespace lockworm::scene
