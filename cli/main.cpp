@@ -1,15 +1,19 @@
 // lockworm: the command-line program.
 //   lockworm run SCENE.json --out DIR [--quiet] [--backend rtl|hls|float]
+//                [--duration S] [--set key.path=value ...]
 //                [--trace FILE.fst [--trace-window T0:T1]]
 //                [--checkpoint-every T]
 //   lockworm resume DIR.checkpoint [--out DIR] [--quiet] [--checkpoint-every T]
-//   lockworm check SCENE.json [--explain]
+//   lockworm check SCENE.json [--explain] [--duration S] [--set key.path=value ...]
+//   lockworm --version
 //   lockworm report DIR        (rebuilds DIR/report.html from the run's files)
 //   lockworm bench tradeoffs [--quick] [--scene F] [--duration S] [--csv F] [--svg F] [--md F]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -74,6 +78,21 @@ void print_result(const lockworm::run::RunSummary& s, const std::string& out_dir
 int main(int argc, char** argv) {
   CLI::App app{"lockworm: C. elegans nervous system as FPGA hardware, stepped with a 3D worm body"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("lockworm ") + LOCKWORM_VERSION);
+
+  // Changes to the scene file from the command line, checked like the file
+  // and recorded in scene.resolved.json.
+  std::vector<std::string> settings;
+  double duration = 0.0;
+  const auto add_scene_changes = [&](CLI::App* sub) {
+    sub->add_option("--set", settings, "Change one scene key: key.path=value (JSON, or a bare word for a string); repeatable");
+    sub->add_option("--duration", duration, "Simulated seconds (sets run.duration_s)")->check(CLI::PositiveNumber);
+  };
+  const auto scene_changes = [&] {
+    std::vector<std::string> all = settings;
+    if (duration > 0.0) all.push_back("run.duration_s=" + nlohmann::json(duration).dump());  // exact round trip
+    return all;
+  };
 
   std::string scene_file;
   std::string out_dir;
@@ -93,6 +112,7 @@ int main(int argc, char** argv) {
   run->add_option("--checkpoint-every", checkpoint_every,
                   "Write the whole run state to DIR.checkpoint every T simulated seconds (resume with lockworm resume)")
       ->check(CLI::PositiveNumber);
+  add_scene_changes(run);
 
   std::string checkpoint_file;
   CLI::App* resume = app.add_subcommand("resume", "Continue a run from its checkpoint to the same result");
@@ -109,6 +129,7 @@ int main(int argc, char** argv) {
   check->add_option("scene", check_file, "Scene file (JSON)")->required()->check(CLI::ExistingFile);
   bool explain = false;
   check->add_flag("--explain", explain, "List the model components the scene compiles into (and those it leaves out)");
+  add_scene_changes(check);
 
   std::string report_dir;
   CLI::App* report = app.add_subcommand("report", "Rebuild DIR/report.html, the browser report, from a run's files");
@@ -121,7 +142,7 @@ int main(int argc, char** argv) {
   try {
     if (*bench->bench) return lockworm::study::run_bench_command(*bench);
     if (*check) {
-      const auto scene = lockworm::scene::load_scene(check_file);
+      const auto scene = lockworm::scene::load_scene(check_file, scene_changes());
       const auto model = lockworm::physics::Model::worm(scene.physics);
       std::cout << check_file << ": ok (" << model.node_count() << " nodes, " << model.geometry().springs.size()
                 << " springs, " << model.hexes().size() << " hexahedra, preset " << scene.physics.preset << ")\n";
@@ -153,7 +174,7 @@ int main(int argc, char** argv) {
       if (!quiet) print_result(s, out_dir);
       return 0;
     }
-    const auto scene = lockworm::scene::load_scene(scene_file);
+    const auto scene = lockworm::scene::load_scene(scene_file, scene_changes());
     Progress progress(scene.run.duration, !quiet);
     options.on_frame = [&](double t) { progress(t); };
     options.backend = backend;

@@ -213,16 +213,71 @@ Scene parse_scene(const json& document, const std::string& name) {
   return scene;
 }
 
-Scene load_scene(const std::filesystem::path& file) {
+void apply_setting(json& document, const std::string& assignment) {
+  const std::string allowed = "key.path=value, the value JSON or a bare word (a string)";
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw SceneError("--set '" + assignment + "': not allowed; allowed: " + allowed);
+  const std::string path = assignment.substr(0, equals), text = assignment.substr(equals + 1);
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;  // a bare word
+  }
+  json* node = &document;
+  std::string walked;
+  std::size_t from = 0;
+  while (true) {
+    const auto dot = path.find('.', from);
+    const std::string key = path.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    if (key.empty()) throw SceneError("--set '" + assignment + "': empty key in '" + path + "'; allowed: " + allowed);
+    if (node->is_array()) {
+      // An index into an array the scene has (stimuli.0.time_s).
+      std::size_t index = 0;
+      const bool number = !key.empty() && key.find_first_not_of("0123456789") == std::string::npos;
+      if (number) index = std::stoul(key);
+      if (!number || index >= node->size())
+        throw SceneError("--set '" + assignment + "': " + walked + " is an array of " + std::to_string(node->size()) +
+                         "; '" + key + "' is not one of its indices");
+      node = &(*node)[index];
+    } else {
+      if (node->is_null()) *node = json::object();
+      if (!node->is_object())
+        throw SceneError("--set '" + assignment + "': " + walked + " is not an object, so it has no key '" + key + "'");
+      node = &(*node)[key];
+    }
+    walked += (walked.empty() ? "" : ".") + key;
+    if (dot == std::string::npos) break;
+    from = dot + 1;
+  }
+  *node = std::move(value);
+}
+
+json read_scene_document(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw SceneError(file.string() + ": cannot open the scene file");
-  json doc;
   try {
-    doc = json::parse(in);
+    return json::parse(in);
   } catch (const json::parse_error& e) {
     throw SceneError(file.string() + ": not valid JSON: " + e.what());
   }
-  return parse_scene(doc, file.string());
+}
+
+Scene load_scene(const std::filesystem::path& file) { return parse_scene(read_scene_document(file), file.string()); }
+
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& settings) {
+  json doc = read_scene_document(file);
+  if (!doc.is_object()) return parse_scene(doc, file.string());  // the parser names what is wrong
+  for (const std::string& s : settings) apply_setting(doc, s);
+  try {
+    return parse_scene(doc, file.string());
+  } catch (const SceneError& e) {
+    if (settings.empty()) throw;
+    std::string list;
+    for (const std::string& s : settings) list += (list.empty() ? "" : " ") + s;
+    throw SceneError(std::string(e.what()) + " (the scene as changed by --set " + list + ")");
+  }
 }
 
 }  // namespace lockworm::scene

@@ -65,6 +65,14 @@ struct Scene {
 };
 
 Scene load_scene(const std::filesystem::path& file);
+// The same with command-line changes applied to the document before it is
+// checked (so they are checked like the file, and recorded in the resolved
+// scene): each "key.path=value" sets one key, creating objects on the way
+// (an array element by its index: stimuli.0.time_s); the value is JSON, and
+// a bare word is taken as a string. A malformed setting is a SceneError
+// naming it.
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& settings);
+void apply_setting(nlohmann::json& document, const std::string& assignment);
 // name is used in error messages in place of a file name.
 Scene parse_scene(const nlohmann::json& document, const std::string& name);
 

@@ -49,7 +49,7 @@ lockworm_test(test_closed_loop SOURCES bridge/test_closed_loop.cpp LIBS lockworm
 
 # Experiments: ablation, stimuli and scene keys (unit); the example scenes
 # end to end with their measured effect (system).
-lockworm_test(test_stimuli SOURCES scene/test_stimuli.cpp run/test_wcon.cpp LIBS lockworm_run LABELS unit)
+lockworm_test(test_stimuli SOURCES scene/test_stimuli.cpp scene/test_settings.cpp run/test_wcon.cpp LIBS lockworm_run LABELS unit)
 # A stimulus kind in its own file: the plate vibration.
 lockworm_test(test_vibration SOURCES stimuli/test_vibration.cpp LIBS lockworm_bridge lockworm_scene LABELS unit)
 lockworm_test(test_checkpoint SOURCES run/test_checkpoint.cpp LIBS lockworm_run LABELS unit)

@@ -51,6 +51,21 @@ mkdir -p "$work/precious" && echo keep >"$work/precious/notes.txt"
 "$bin" run "$data/short-crawl.json" --out "$work/precious" -q 2>/dev/null
 check "refuses to replace a folder that is not a lockworm output" "[ $? -ne 0 ] && [ -f '$work/precious/notes.txt' ]"
 
+# Changes from the command line: checked like the file, recorded in the
+# resolved scene.
+"$bin" --version > "$work/version" 2>&1
+check "--version prints the program and its version" "grep -qE '^lockworm [0-9]+\.[0-9]+\.[0-9]+$' '$work/version'"
+"$bin" run "$data/short-crawl.json" --out "$work/set" -q --duration 0.02 --set run.trajectory_every=4 --set worm.lying_on=left
+check "--duration and --set run" "[ $? -eq 0 ]"
+check "--duration sets the simulated time" "grep -q '\"sim_seconds\": 0.02' '$work/set/summary.json'"
+check "--set is recorded in the resolved scene" "grep -q '\"trajectory_every\": 4' '$work/set/scene.resolved.json' && grep -q '\"lying_on\": \"left\"' '$work/set/scene.resolved.json'"
+"$bin" run "$data/short-crawl.json" --out "$work/set-bad" -q --set worm.rings=7 2>"$work/stderr"
+check "a bad --set value exits non-zero" "[ $? -ne 0 ]"
+check "its message names the key and the setting" "grep -qF 'worm.rings: 7 is out of range' '$work/stderr' && grep -qF -- '--set worm.rings=7' '$work/stderr'"
+check "a bad --set value leaves no output folder" "[ ! -e '$work/set-bad' ] && [ ! -e '$work/set-bad.partial' ]"
+"$bin" check "$data/short-crawl.json" --set worm.rings 2>"$work/stderr"
+check "a --set without = is an error naming it" "[ $? -ne 0 ] && grep -qF -- \"--set 'worm.rings'\" '$work/stderr'"
+
 # Neural scenes: the closed loop on each backend.
 expect_error bad-neural-dt.json "driver.neural_dt_s: must be a whole multiple of solver.dt_s"
 for b in rtl hls float; do
