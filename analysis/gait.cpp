@@ -16,6 +16,8 @@
 //    travelling-wave index rejects standing waves.
 #include "analysis/gait.hpp"
 
+#include "analysis/record.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -470,6 +472,41 @@ std::vector<double> midline_curvature(const std::vector<Eigen::Vector2d>& points
   return kappa;
 }
 
+std::vector<double> side_curvature(const physics::Model& model, const physics::VecX& x,
+                                   physics::LyingSide lying_on, double body_length) {
+  const std::vector<physics::Vec3> centres = physics::ring_centres(model, x);
+  const std::size_t rings = centres.size();
+  if (rings < 3) return {};
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(rings);
+  for (const physics::Vec3& c : centres) points.emplace_back(c.x(), c.y());
+  const std::vector<double> kappa = midline_curvature(points);
+  const physics::Geometry& g = model.geometry();
+  const int surface = g.surface_nodes_per_ring;
+  // Surface node k sits at angle (k + 1/2) 2 pi / n from the dorsal axis
+  // towards the left, so the offsets projected on cos (sin) of that angle
+  // point dorsal (left).
+  const bool dorsal = lying_on != physics::LyingSide::ventral;
+  std::vector<double> row(rings, 0.0);
+  for (std::size_t r = 1; r + 1 < rings; ++r) {
+    Eigen::Vector2d side = Eigen::Vector2d::Zero();
+    for (int k = 0; k < surface; ++k) {
+      const int node = g.rings[r][static_cast<std::size_t>(k)];
+      const double phi = (k + 0.5) * kTwoPi / surface;
+      const Eigen::Vector2d offset(x[3 * node] - centres[r].x(), x[3 * node + 1] - centres[r].y());
+      side += offset * (dorsal ? std::cos(phi) : std::sin(phi));
+    }
+    // midline_curvature is positive turning left of the head-to-tail
+    // direction; the sign says whether that left is the facing side.
+    const Eigen::Vector2d tangent = (points[r] - points[r - 1]).normalized() + (points[r + 1] - points[r]).normalized();
+    const double facing = -tangent.y() * side.x() + tangent.x() * side.y();
+    row[r] = (facing >= 0.0 ? 1.0 : -1.0) * kappa[r - 1] * body_length;
+  }
+  row.front() = row[1];
+  row.back() = row[rings - 2];
+  return row;
+}
+
 MidlineFrame midline(const physics::Model& model, const physics::State& s) {
   MidlineFrame f;
   f.time = s.time;
@@ -507,6 +544,77 @@ GaitMetrics measure_gait(const std::vector<MidlineFrame>& frames, const Eigen::V
   out.distance_m = (wire_centroid(frames.back().points) - wire_centroid(frames.front().points)).dot(dir);
   out.speed_m_per_s = out.distance_m / (frames.back().time - frames.front().time);
   measure_undulation(frames, kappa, s_mean, body_length, out);
+  return out;
+}
+
+GaitMetrics measure_gait_in_windows(const MidlineRecord& record, const Eigen::Vector2d& heading, double window_s) {
+  if (!(window_s > 0.0) || !std::isfinite(window_s)) {
+    throw std::invalid_argument("measure_gait_in_windows: the window must be a positive number of seconds");
+  }
+  if (record.size() < 2) {
+    throw std::invalid_argument("measure_gait: need at least 2 frames, got " + std::to_string(record.size()));
+  }
+  const double t0 = record.front().time;
+  const double span = record.back().time - t0;
+  const auto windows = static_cast<std::size_t>(std::max(1.0, std::ceil(span / window_s - 1e-9)));
+  if (windows == 1 && record.size() <= kMaxGaitWindowFrames) {
+    std::vector<MidlineFrame> frames;
+    frames.reserve(record.size());
+    record.walk([&](const MidlineFrame& f) {
+      frames.push_back(f);
+      return true;
+    });
+    return measure_gait(frames, heading);
+  }
+  const double length = span / static_cast<double>(windows);
+  // Frames are taken at even steps, so each window holds about size/windows.
+  const std::size_t stride =
+      (record.size() + windows * kMaxGaitWindowFrames - 1) / (windows * kMaxGaitWindowFrames);
+
+  double frequency_sum = 0.0, frequency_weight = 0.0;
+  double wavelength_sum = 0.0, wavelength_weight = 0.0;
+  double direction_sum = 0.0;
+  std::vector<MidlineFrame> frames;
+  const auto measure_window = [&] {
+    if (frames.size() >= 2) {
+      const GaitMetrics g = measure_gait(frames, heading);
+      const double weight = frames.back().time - frames.front().time;
+      if (g.frequency_hz > 0.0) {
+        frequency_sum += weight * g.frequency_hz;
+        frequency_weight += weight;
+      }
+      if (g.wavelength_body_lengths > 0.0) {
+        wavelength_sum += weight * g.wavelength_body_lengths;
+        wavelength_weight += weight;
+        direction_sum += weight * g.wave_direction;
+      }
+    }
+    frames.clear();
+  };
+  std::size_t window = 0, in_window = 0;
+  record.walk([&](const MidlineFrame& f) {
+    const double position = std::floor((f.time - t0) / length);
+    const std::size_t w = position > 0.0 ? std::min(windows - 1, static_cast<std::size_t>(position)) : 0;
+    if (w != window) {
+      measure_window();
+      window = w;
+      in_window = 0;
+    }
+    if (in_window++ % stride == 0) frames.push_back(f);
+    return true;
+  });
+  measure_window();
+
+  validate({record.front(), record.back()}, heading);
+  GaitMetrics out;
+  out.distance_m =
+      (wire_centroid(record.back().points) - wire_centroid(record.front().points)).dot(heading.normalized());
+  out.speed_m_per_s = out.distance_m / span;
+  if (frequency_weight > 0.0) out.frequency_hz = frequency_sum / frequency_weight;
+  if (wavelength_weight > 0.0) {
+    out.wavelength_body_lengths = wavelength_sum / wavelength_weight;
+    out.wave_direction = direction_sum > 0.0 ? 1.0 : direction_sum < 0.0 ? -1.0 : 0.0;
+  }
   return out;
 }
 

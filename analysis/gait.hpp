@@ -3,6 +3,7 @@
 // undulation frequency and the body wavelength.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,11 +49,37 @@ MidlineFrame midline(const physics::Model& model, const physics::State& state);
 
 GaitMetrics measure_gait(const std::vector<MidlineFrame>& frames, const Eigen::Vector2d& heading);
 
+// A run's gait, measured window by window so that memory does not grow with
+// the run's length: the record is cut into equal windows of at most
+// window_s (a record no longer than that is one window, and gives exactly
+// what measure_gait gives), each window is measured as above from at most
+// kMaxGaitWindowFrames of its frames (every k-th frame when it holds more),
+// and frequency and wavelength are the means over the windows that show
+// them, weighted by the windows' durations; the direction is the weighted
+// majority. Distance and speed are from the first and last frames.
+// Throws what measure_gait throws, and std::invalid_argument for a
+// non-positive window.
+inline constexpr double kGaitWindowSeconds = 20.0;
+inline constexpr std::size_t kMaxGaitWindowFrames = 4096;
+class MidlineRecord;
+GaitMetrics measure_gait_in_windows(const MidlineRecord& record, const Eigen::Vector2d& heading,
+                                    double window_s = kGaitWindowSeconds);
+
 // Signed curvature (1/m) at each interior midline point (size points - 2):
 // positive where the midline, followed from head to tail, turns
 // counterclockwise seen from above (+z). It is the turning angle between the
 // two adjacent segments over their mean length; empty for fewer than 3
 // points, 0 at a point next to a zero-length segment.
 std::vector<double> midline_curvature(const std::vector<Eigen::Vector2d>& points);
+
+// One row of the report's kymograph: the midline curvature times the body
+// length at every ring of the worm at positions x (3 per node), head first,
+// signed towards the body side that faces along the floor (dorsal for a worm
+// lying on its left or right side, its left for one on its belly), so the
+// dorsoventral wave keeps its sign whichever way the worm heads. A ring's side
+// is read off its own surface nodes, as physics/body.cpp places them; the end
+// rings copy their neighbours. Empty for a body of fewer than 3 rings.
+std::vector<double> side_curvature(const physics::Model& model, const physics::VecX& x,
+                                   physics::LyingSide lying_on, double body_length);
 
 }  // namespace lockworm::analysis

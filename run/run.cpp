@@ -265,17 +265,9 @@ class SceneRun {
       o.writer->flush();
       o.writer.reset();
     }
-    // The one part of a run that grows with its length: the gait and
-    // response measures take every recorded midline (16 bytes a point).
-    const fs::path midlines = dir_ / kMidlines;
-    frames_.clear();
-    read_f64_rows(midlines, 1 + 2 * midline_points_, [&](std::span<const double> row) {
-      analysis::MidlineFrame& f = frames_.emplace_back();
-      f.time = row[0];
-      f.points.reserve(midline_points_);
-      for (std::size_t p = 0; p < midline_points_; ++p) f.points.emplace_back(row[1 + 2 * p], row[2 + 2 * p]);
-    });
-    fs::remove(midlines);
+    // The analyses walk the midlines on disk, so memory stays flat however
+    // long the run; the file is not an output and goes once they are done.
+    const analysis::MidlineRecord frames = midline_record();
     const fs::path dir = dir_;
     RunSummary summary = summary_;
     if (rig_) {
@@ -288,7 +280,7 @@ class SceneRun {
     summary.sim_seconds = state_.time;
     summary.mean_linear_iterations =
         summary.steps > 0 ? linear_iterations_ / static_cast<double>(summary.steps) : 0.0;
-    summary.gait = analysis::measure_gait(frames_, heading_);
+    summary.gait = analysis::measure_gait_in_windows(frames, heading_);
     summary.body_length_m = scene_.physics.body.length;
     // Only what the simulation determines: the same scene gives the same bytes.
     // Wall-clock figures go to the terminal (lockworm run prints them).
@@ -301,7 +293,7 @@ class SceneRun {
     // Net centroid displacement in any direction: a worm that turns (or swims
     // off its initial heading) still shows how far it got.
     j["displacement_mm"] =
-        1e3 * (analysis::wire_centroid(frames_.back().points) - analysis::wire_centroid(frames_.front().points)).norm();
+        1e3 * (analysis::wire_centroid(frames.back().points) - analysis::wire_centroid(frames.front().points)).norm();
     j["frequency_hz"] = summary.gait.frequency_hz;
     j["wavelength_body_lengths"] = summary.gait.wavelength_body_lengths;
     j["wave_direction"] = summary.gait.wave_direction;
@@ -331,9 +323,10 @@ class SceneRun {
                       {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "
                                   "muscle_gain x theta one neural step later"}};
     }
-    if (has_stimuli()) j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses()}};
-    write_wcon(dir / "trajectory.wcon", frames_, scene_.source);
+    if (has_stimuli()) j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses(frames)}};
+    write_wcon(dir / "trajectory.wcon", frames, scene_.source);
     j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
+    fs::remove(dir_ / kMidlines);
     write_file_atomically(dir / "summary.json", j.dump(2) + '\n');
     write_file_atomically(dir / "scene.resolved.json", scene_.resolved.dump(2) + '\n');
     if (!options_.trace_fst.empty()) rig_.reset();  // closes the waveform
@@ -387,10 +380,34 @@ class SceneRun {
 
   // What each stimulus did, measured on the recorded midlines (the nose is
   // the head's ring centre, the first midline point).
-  nlohmann::json responses() const {
+  nlohmann::json responses(const analysis::MidlineRecord& frames) const {
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& s : scene_.stimuli) out.push_back(s->response(frames_));
+    for (const auto& s : scene_.stimuli) out.push_back(s->response(frames));
     return out;
+  }
+
+  // The midlines recorded so far, read back frame by frame from the staging
+  // folder each time an analysis walks them.
+  analysis::MidlineRecord midline_record() const {
+    const fs::path file = dir_ / kMidlines;
+    const std::size_t points = midline_points_;
+    auto walk = [file, points](const analysis::MidlineRecord::Visit& visit) {
+      analysis::MidlineFrame f;
+      f.points.resize(points);
+      read_f64_rows(file, 1 + 2 * points, [&](std::span<const double> row) {
+        f.time = row[0];
+        for (std::size_t p = 0; p < points; ++p) f.points[p] = {row[1 + 2 * p], row[2 + 2 * p]};
+        return visit(f);
+      });
+    };
+    std::size_t count = 0;
+    analysis::MidlineFrame first, last;
+    walk([&](const analysis::MidlineFrame& f) {
+      if (count++ == 0) first = f;
+      last = f;
+      return true;
+    });
+    return {walk, count, first, last};
   }
 
   const Scene& scene_;
@@ -408,7 +425,6 @@ class SceneRun {
   fs::path dir_;
   std::size_t midline_points_ = 0;
   std::vector<double> row_;  // one row of values, reused
-  std::vector<analysis::MidlineFrame> frames_;  // filled by finish() only
   RunSummary summary_;  // the running maxima and sums; the rest is filled in by finish()
   bool warned_deadline_ = false;
   double linear_iterations_ = 0.0;

@@ -38,26 +38,30 @@ void put(std::ostream& out, double value, const char* format) {
 }
 
 // One of the track's arrays, x (axis 0) or y (axis 1): a midline per frame.
-void put_axis(std::ostream& out, const std::vector<analysis::MidlineFrame>& frames, int points, int axis) {
+void put_axis(std::ostream& out, const analysis::MidlineRecord& frames, int points, int axis) {
   out << '[';
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const std::vector<Eigen::Vector2d> m = resample_midline(frames[i].points, points);
-    if (i > 0) out << ",\n  ";
+  bool first = true;
+  frames.walk([&](const analysis::MidlineFrame& f) {
+    const std::vector<Eigen::Vector2d> m = resample_midline(f.points, points);
+    if (!first) out << ",\n  ";
+    first = false;
     out << '[';
     for (int k = 0; k < points; ++k) {
       if (k > 0) out << ',';
       put(out, 1e3 * m[static_cast<std::size_t>(k)][axis], "%.4f");
     }
     out << ']';
-  }
+    return true;
+  });
   out << ']';
 }
 
 }  // namespace
 
-// Written straight to the file, array by array: a long run's midlines as
-// text are several times their size in memory.
-void write_wcon(const std::filesystem::path& file, const std::vector<analysis::MidlineFrame>& frames,
+// Written straight to the file, array by array, walking the record once per
+// array: a long run's midlines as text are several times their size in
+// memory, and the record itself is read back from disk.
+void write_wcon(const std::filesystem::path& file, const analysis::MidlineRecord& frames,
                 const std::string& scene, int points) {
   const nlohmann::json units = {{"t", "s"}, {"x", "mm"}, {"y", "mm"}};
   const nlohmann::json metadata = {{"software", {{"name", "lockworm"}, {"settings", scene}}},
@@ -66,10 +70,13 @@ void write_wcon(const std::filesystem::path& file, const std::vector<analysis::M
   std::ofstream out(file, std::ios::binary);
   out << "{\n\"units\": " << units.dump() << ",\n\"metadata\": " << metadata.dump()
       << ",\n\"data\": [{\"id\": \"1\",\n\"t\": [";
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    if (i > 0) out << ',';
-    put(out, frames[i].time, "%.6f");
-  }
+  bool first = true;
+  frames.walk([&](const analysis::MidlineFrame& f) {
+    if (!first) out << ',';
+    first = false;
+    put(out, f.time, "%.6f");
+    return true;
+  });
   out << "],\n\"x\": ";
   put_axis(out, frames, points, 0);
   out << ",\n\"y\": ";

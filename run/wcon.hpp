@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/gait.hpp"
+#include "analysis/record.hpp"
 
 namespace lockworm::run {
 
@@ -20,7 +20,7 @@ std::vector<Eigen::Vector2d> resample_midline(const std::vector<Eigen::Vector2d>
 // Writes `file` (WCON 1.0: units, data with id, t, x, y; metadata naming the
 // software). Positions are rounded to 0.1 um, so the file is compact and its
 // bytes depend only on the frames.
-void write_wcon(const std::filesystem::path& file, const std::vector<analysis::MidlineFrame>& frames,
+void write_wcon(const std::filesystem::path& file, const analysis::MidlineRecord& frames,
                 const std::string& scene, int points = 49);
 
 }  // namespace lockworm::run

@@ -133,12 +133,13 @@ std::unique_ptr<TableWriter> reopen_table(TableFormat format, const fs::path& fi
   return open_table(format, file, columns, &at);
 }
 
-void read_f64_rows(const fs::path& file, std::size_t columns, const std::function<void(std::span<const double>)>& row) {
+void read_f64_rows(const fs::path& file, std::size_t columns, const std::function<bool(std::span<const double>)>& row) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw OutputError(file.string() + ": cannot be read");
   std::vector<double> values(columns);
   const auto bytes = static_cast<std::streamsize>(columns * sizeof(double));
-  while (in.read(reinterpret_cast<char*>(values.data()), bytes)) row(values);
+  while (in.read(reinterpret_cast<char*>(values.data()), bytes))
+    if (!row(values)) return;
   if (in.gcount() != 0) throw OutputError(file.string() + ": ends inside a record");
 }
 

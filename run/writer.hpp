@@ -65,8 +65,9 @@ std::unique_ptr<TableWriter> reopen_table(TableFormat format, const std::filesys
                                           const std::vector<std::string>& columns, WriterPosition at);
 void check_table(const std::filesystem::path& file, WriterPosition at);
 
-// Reads an f64 table of `columns` values per row, one row at a time.
+// Reads an f64 table of `columns` values per row, one row at a time, until
+// `row` returns false or the file ends.
 void read_f64_rows(const std::filesystem::path& file, std::size_t columns,
-                   const std::function<void(std::span<const double>)>& row);
+                   const std::function<bool(std::span<const double>)>& row);
 
 }  // namespace lockworm::run

@@ -22,10 +22,13 @@ std::vector<neural::Sense> ChemicalSource::senses() const {
 
 Stimulus::LogColumns ChemicalSource::log_columns() const { return {{}, {}, 1e3 * at.x(), 1e3 * at.y()}; }
 
-nlohmann::json ChemicalSource::response(const std::vector<analysis::MidlineFrame>& frames) const {
+nlohmann::json ChemicalSource::response(const analysis::MidlineRecord& frames) const {
   const Eigen::Vector2d first = frames.front().points.front(), last = frames.back().points.front();
   double closest = 1e300;
-  for (const analysis::MidlineFrame& f : frames) closest = std::min(closest, (f.points.front() - at).norm());
+  frames.walk([&](const analysis::MidlineFrame& f) {
+    closest = std::min(closest, (f.points.front() - at).norm());
+    return true;
+  });
   const double d0 = (first - at).norm(), d1 = (last - at).norm();
   return {{"type", "chemical"},
           {"kind", label()},

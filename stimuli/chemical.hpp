@@ -29,7 +29,7 @@ class ChemicalSource final : public Stimulus {
   std::vector<neural::Sense> senses() const override;
   LogColumns log_columns() const override;
   // The nose's distance to the source at the start, the end and closest.
-  nlohmann::json response(const std::vector<analysis::MidlineFrame>& frames) const override;
+  nlohmann::json response(const analysis::MidlineRecord& frames) const override;
 
   static std::shared_ptr<const Stimulus> read(scene::Reader& r);
 };

@@ -17,7 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/gait.hpp"
+#include "analysis/record.hpp"
 #include "neural/circuits.hpp"
 #include "scene/reader.hpp"
 
@@ -63,7 +63,7 @@ class Stimulus {
   };
   virtual LogColumns log_columns() const = 0;
   // What it did, measured on the recorded midlines (the summary's entry).
-  virtual nlohmann::json response(const std::vector<analysis::MidlineFrame>& frames) const = 0;
+  virtual nlohmann::json response(const analysis::MidlineRecord& frames) const = 0;
 };
 
 using StimulusList = std::vector<std::shared_ptr<const Stimulus>>;

@@ -11,7 +11,7 @@ void ThermalGradient::expose(const Sample& sample, Exposure& e) const {
 
 Stimulus::LogColumns ThermalGradient::log_columns() const { return {{}, {}, 1e3 * at.x(), 1e3 * at.y()}; }
 
-nlohmann::json ThermalGradient::response(const std::vector<analysis::MidlineFrame>& frames) const {
+nlohmann::json ThermalGradient::response(const analysis::MidlineRecord& frames) const {
   const double t0 = temperature_C(frames.front().points.front()), t1 = temperature_C(frames.back().points.front());
   return {{"type", "temperature"},
           {"preferred_C", preferred_C},

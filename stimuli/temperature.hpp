@@ -21,7 +21,7 @@ class ThermalGradient final : public Stimulus {
   std::vector<neural::Sense> senses() const override { return {neural::Sense::warmth}; }
   LogColumns log_columns() const override;
   // How much closer to the preferred temperature the nose ended.
-  nlohmann::json response(const std::vector<analysis::MidlineFrame>& frames) const override;
+  nlohmann::json response(const analysis::MidlineRecord& frames) const override;
 
   static std::shared_ptr<const Stimulus> read(scene::Reader& r);
 };

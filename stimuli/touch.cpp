@@ -45,7 +45,7 @@ Stimulus::LogColumns TouchStimulus::log_columns() const {
 }
 
 nlohmann::json timed_response(const std::string& type, double time, double duration, double force_uN,
-                              const std::vector<analysis::MidlineFrame>& frames) {
+                              const analysis::MidlineRecord& frames) {
   const auto latency = analysis::reversal_latency(frames, time);
   return {{"type", type},
           {"time_s", time},
@@ -57,7 +57,7 @@ nlohmann::json timed_response(const std::string& type, double time, double durat
           {"speed_during_mm_per_s", 1e3 * analysis::axial_speed(frames, time, time + duration)}};
 }
 
-nlohmann::json TouchStimulus::response(const std::vector<analysis::MidlineFrame>& frames) const {
+nlohmann::json TouchStimulus::response(const analysis::MidlineRecord& frames) const {
   nlohmann::json r = timed_response(type(), time, duration, force_uN, frames);
   if (kind != Kind::tap) r["position"] = position;
   return r;

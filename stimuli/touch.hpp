@@ -29,7 +29,7 @@ class TouchStimulus final : public Stimulus {
   std::vector<neural::Sense> senses() const override;
   std::optional<std::pair<double, double>> window() const override { return std::pair{time, time + duration}; }
   LogColumns log_columns() const override;
-  nlohmann::json response(const std::vector<analysis::MidlineFrame>& frames) const override;
+  nlohmann::json response(const analysis::MidlineRecord& frames) const override;
 
   static std::shared_ptr<const Stimulus> read(scene::Reader& r, Kind kind);
 };
@@ -37,6 +37,6 @@ class TouchStimulus final : public Stimulus {
 // The summary entry of a timed mechanical stimulus: its reversal latency and
 // the speed along the body before and during it (analysis/responses.hpp).
 nlohmann::json timed_response(const std::string& type, double time, double duration, double force_uN,
-                              const std::vector<analysis::MidlineFrame>& frames);
+                              const analysis::MidlineRecord& frames);
 
 }  // namespace lockworm::stimuli

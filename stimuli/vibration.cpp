@@ -29,7 +29,7 @@ void PlateVibration::expose(const Sample& sample, Exposure& e) const {
 
 Stimulus::LogColumns PlateVibration::log_columns() const { return {{}, amplitude_uN, {}, {}}; }
 
-nlohmann::json PlateVibration::response(const std::vector<analysis::MidlineFrame>& frames) const {
+nlohmann::json PlateVibration::response(const analysis::MidlineRecord& frames) const {
   nlohmann::json r = timed_response(type(), time, duration, amplitude_uN, frames);
   r["frequency_hz"] = frequency_hz;
   return r;

@@ -28,7 +28,7 @@ class PlateVibration final : public Stimulus {
   }
   std::optional<std::pair<double, double>> window() const override { return std::pair{time, time + duration}; }
   LogColumns log_columns() const override;
-  nlohmann::json response(const std::vector<analysis::MidlineFrame>& frames) const override;
+  nlohmann::json response(const analysis::MidlineRecord& frames) const override;
 
   static std::shared_ptr<const Stimulus> read(scene::Reader& r);
 };

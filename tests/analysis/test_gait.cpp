@@ -2,6 +2,7 @@
 // midlines are built from a prescribed curvature field, so frequency,
 // wavelength, direction and displacement are inputs, not outputs, of the test.
 #include "analysis/gait.hpp"
+#include "analysis/record.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -514,6 +515,112 @@ TEST(Gait, RejectsBadInput) {
   bad = good;
   for (Eigen::Vector2d& p : bad[6].points) p = Eigen::Vector2d(1e-4, 1e-4);
   EXPECT_THROW(measure_gait(bad, heading), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lockworm::physics
+
+// ------------------------------------------------- a long record, in windows
+
+namespace lockworm::physics {
+namespace {
+
+using namespace lockworm::analysis;
+
+TEST(GaitInWindows, ARecordOfOneWindowIsMeasuredAsAWhole) {
+  Worm w;
+  w.frequency = 1.7;
+  w.speed = 0.2e-3;
+  w.duration = kGaitWindowSeconds;
+  const std::vector<MidlineFrame> frames = make_frames(w);
+  const GaitMetrics whole = measure_gait(frames, w.heading);
+  const GaitMetrics windows = measure_gait_in_windows(frames, w.heading);
+  EXPECT_EQ(windows.frequency_hz, whole.frequency_hz);
+  EXPECT_EQ(windows.wavelength_body_lengths, whole.wavelength_body_lengths);
+  EXPECT_EQ(windows.wave_direction, whole.wave_direction);
+  EXPECT_EQ(windows.distance_m, whole.distance_m);
+  EXPECT_EQ(windows.speed_m_per_s, whole.speed_m_per_s);
+}
+
+TEST(GaitInWindows, ALongRecordGivesTheWholeRecordsGait) {
+  // 50 s: three windows of 16.7 s, each a travelling wave of the same gait.
+  Worm w;
+  w.frequency = 0.43;
+  w.wavelength = 0.7 * kL;
+  w.speed = 0.15e-3;
+  w.duration = 50.0;
+  const std::vector<MidlineFrame> frames = make_frames(w);
+  const GaitMetrics m = measure_gait_in_windows(frames, w.heading);
+  EXPECT_NEAR(m.frequency_hz, 0.43, 1e-3 * 0.43);
+  EXPECT_NEAR(m.wavelength_body_lengths, 0.7, 0.01 * 0.7);
+  EXPECT_EQ(m.wave_direction, 1.0);
+  const GaitMetrics whole = measure_gait(frames, w.heading);
+  EXPECT_DOUBLE_EQ(m.distance_m, whole.distance_m);
+  EXPECT_DOUBLE_EQ(m.speed_m_per_s, whole.speed_m_per_s);
+  EXPECT_NEAR(m.speed_m_per_s, 0.15e-3, 1e-3 * 0.15e-3);
+}
+
+TEST(GaitInWindows, ADenseRecordIsThinnedToTheFrameBudget) {
+  // 10 s at 1 kHz: 10001 frames in one window, measured on every third.
+  Worm w;
+  w.frequency = 1.7;
+  w.wavelength = 1.5 * kL;
+  w.dt = 0.001;
+  const GaitMetrics m = measure_gait_in_windows(make_frames(w), w.heading);
+  EXPECT_NEAR(m.frequency_hz, 1.7, 1e-3 * 1.7);
+  EXPECT_NEAR(m.wavelength_body_lengths, 1.5, 0.01 * 1.5);
+  EXPECT_EQ(m.wave_direction, 1.0);
+}
+
+TEST(GaitInWindows, RejectsBadInput) {
+  Worm w;
+  const std::vector<MidlineFrame> frames = make_frames(w);
+  EXPECT_THROW(measure_gait_in_windows(frames, w.heading, 0.0), std::invalid_argument);
+  EXPECT_THROW(measure_gait_in_windows(std::vector<MidlineFrame>{frames.front()}, w.heading), std::invalid_argument);
+  EXPECT_THROW(measure_gait_in_windows(frames, Eigen::Vector2d::Zero()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lockworm::physics
+
+// ------------------------------------------ the report's kymograph curvature
+
+namespace lockworm::physics {
+namespace {
+
+// The body bent onto a circle of radius R in the floor plane, concave towards
+// its body-frame +y (node (x, y, z) goes to radius R - y about (0, R)), after
+// turning the cross-section by `roll` about the body axis. The ring centres
+// lie exactly on the circle, so the curvature is 1/R.
+VecX bent_body(const Model& model, double radius, double roll) {
+  VecX x = model.geometry().rest_positions;
+  for (Eigen::Index i = 0; i < x.size(); i += 3) {
+    const double y = std::cos(roll) * x[i + 1] - std::sin(roll) * x[i + 2];
+    const double z = std::sin(roll) * x[i + 1] + std::cos(roll) * x[i + 2];
+    const double phi = x[i] / radius;
+    x[i] = (radius - y) * std::sin(phi);
+    x[i + 1] = radius - (radius - y) * std::cos(phi);
+    x[i + 2] = z;
+  }
+  return x;
+}
+
+TEST(SideCurvature, IsTheArcsCurvatureTowardsTheFacingSide) {
+  ModelParams params;
+  params.body.rings = 25;
+  const Model model = Model::worm(params);
+  const double length = params.body.length;
+  const double radius = 2.0 * length;
+  // On its belly (body frame as built: left is +y): bent towards its left.
+  std::vector<double> row = side_curvature(model, bent_body(model, radius, 0.0), LyingSide::ventral, length);
+  ASSERT_EQ(row.size(), 25u);
+  for (const double k : row) EXPECT_NEAR(k, length / radius, 1e-3 * length / radius);
+  // Rolled onto its left side, dorsal (+z) turned to +y: bent towards dorsal.
+  row = side_curvature(model, bent_body(model, radius, -kPi / 2), LyingSide::left, length);
+  for (const double k : row) EXPECT_NEAR(k, length / radius, 1e-3 * length / radius);
+  // Rolled the other way, dorsal faces -y: the same bend is towards ventral.
+  row = side_curvature(model, bent_body(model, radius, kPi / 2), LyingSide::right, length);
+  for (const double k : row) EXPECT_NEAR(k, -length / radius, 1e-3 * length / radius);
 }
 
 }  // namespace
