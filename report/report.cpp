@@ -8,6 +8,9 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <ostream>
+#include <span>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -17,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/gait.hpp"
 #include "neural/csv.hpp"
 #include "scene/scene.hpp"
 #include "physics/body.hpp"
@@ -193,11 +197,103 @@ void check_time_order(const NumericCsv& csv, double previous, double time) {
                       number_text(previous) + "; allowed: non-decreasing times");
 }
 
-// The frames the page plays: their times and node positions (frame-major:
-// frame, node, x y z).
+// The page's large arrays (positions, kymograph, muscles, neurons) are never
+// held whole: each is written as base64 straight into the page, read from
+// its file a second time, so a long run's report needs no more memory than a
+// short one's (the page itself is capped at kMaxPlaybackFrames frames).
+
+std::uint16_t quantise(double value, double lo, double hi) {
+  double q = 0.0;
+  if (hi > lo) q = std::round(std::clamp((value - lo) / (hi - lo), 0.0, 1.0) * 65535.0);
+  return static_cast<std::uint16_t>(q);
+}
+
+// Bytes to base64 (RFC 4648, with padding) as they come.
+class Base64Writer {
+ public:
+  explicit Base64Writer(std::ostream& out) : out_(out) {}
+  Base64Writer(const Base64Writer&) = delete;
+  Base64Writer& operator=(const Base64Writer&) = delete;
+
+  void byte(std::uint8_t b) {
+    group_ = (group_ << 8) | b;
+    if (++in_group_ == 3) put_group(4);
+  }
+  // A quantised value, little-endian (append_quantised's bytes).
+  void quantised(double value, double lo, double hi) {
+    const std::uint16_t q = quantise(value, lo, hi);
+    byte(static_cast<std::uint8_t>(q & 0xff));
+    byte(static_cast<std::uint8_t>(q >> 8));
+  }
+  // Pads the last group and writes what is buffered.
+  void finish() {
+    if (in_group_ > 0) {
+      const int chars = in_group_ + 1;
+      group_ <<= 8 * (3 - in_group_);
+      put_group(chars);
+      buffer_.append(static_cast<std::size_t>(4 - chars), '=');
+    }
+    out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    buffer_.clear();
+  }
+
+ private:
+  void put_group(int chars) {
+    static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    for (int c = 0; c < chars; ++c) buffer_ += kAlphabet[(group_ >> (18 - 6 * c)) & 63];
+    group_ = 0;
+    in_group_ = 0;
+    if (buffer_.size() >= 1 << 16) {
+      out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+      buffer_.clear();
+    }
+  }
+
+  std::ostream& out_;
+  std::string buffer_;
+  std::uint32_t group_ = 0;
+  int in_group_ = 0;
+};
+
+// The page's data with its large arrays left as placeholders: each becomes a
+// base64 string written by its own function when the page is written.
+class PageData {
+ public:
+  using Stream = std::function<void(Base64Writer&)>;
+
+  // A placeholder for the string `write` produces.
+  json stream(Stream write) {
+    streams_.push_back(std::move(write));
+    return token(streams_.size() - 1);
+  }
+
+  // The data as the page's JSON, the placeholders filled in.
+  void write(std::ostream& out, const std::string& text) const {
+    std::size_t from = 0;
+    for (std::size_t i = 0; i < streams_.size(); ++i) {
+      const std::string quoted = "\"" + token(i) + "\"";
+      const std::size_t at = text.find(quoted, from);
+      if (at == std::string::npos) throw std::logic_error("report: placeholder " + token(i) + " missing");
+      out.write(text.data() + from, static_cast<std::streamsize>(at - from));
+      out << '"';
+      Base64Writer w(out);
+      streams_[i](w);
+      w.finish();
+      out << '"';
+      from = at + quoted.size();
+    }
+    out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
+  }
+
+ private:
+  static std::string token(std::size_t i) { return "@lockworm-stream-" + std::to_string(i) + "@"; }
+  std::vector<Stream> streams_;
+};
+
+// The frames the page plays: their times, which recorded rows they are, and
+// the ranges their node positions and curvature span.
 struct Frames {
   std::vector<double> times;
-  std::vector<double> positions;
   std::size_t recorded_rows = 0;
   std::size_t stride = 1;
 };
@@ -209,7 +305,10 @@ std::size_t expected_trajectory_rows(const SummaryFile& s) {
   return static_cast<std::size_t>(1 + s.steps / every + (s.steps % every != 0 ? 1 : 0));
 }
 
-Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summary) {
+// Reads and checks trajectory.csv, calling `kept` with the node positions
+// (x y z of every node) of each row the page plays, in order.
+using KeptRow = std::function<void(std::span<const double> positions)>;
+Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summary, const KeptRow& kept) {
   NumericCsv csv(file);
   const auto& header = csv.header();
   const std::size_t columns = 1 + 3 * static_cast<std::size_t>(nodes);
@@ -229,7 +328,6 @@ Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summa
   const std::vector<std::size_t> keep = playback_rows(frames.recorded_rows, summary.sim_seconds);
   frames.stride = keep.size() > 1 ? keep[1] - keep[0] : 1;
   frames.times.reserve(keep.size());
-  frames.positions.reserve(keep.size() * 3 * static_cast<std::size_t>(nodes));
   std::vector<double> row;
   std::size_t index = 0;
   std::size_t next_kept = 0;
@@ -244,7 +342,7 @@ Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summa
     previous = row[0];
     if (next_kept < keep.size() && keep[next_kept] == index) {
       frames.times.push_back(row[0]);
-      frames.positions.insert(frames.positions.end(), row.begin() + 1, row.end());
+      kept(std::span<const double>(row).subspan(1));
       ++next_kept;
     }
     ++index;
@@ -254,23 +352,14 @@ Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summa
   return frames;
 }
 
-// A table of time_s then one value per channel (neurons.csv, muscles.csv),
-// sampled at the frame times: each frame takes the record whose time is
-// nearest (the earlier one on a tie), so its columns line up with the 3D
-// view's frames.
-struct Activity {
-  std::vector<std::string> names;  // channel names from the header
-  std::vector<double> values;      // frame-major: frame, channel
-  std::size_t records = 0;
-};
-
-Activity sample_at_frames(NumericCsv& csv, const std::vector<double>& frame_times, std::string_view unit_suffix,
-                          std::string_view what) {
+// A table of time_s then one value per channel (neurons.csv, muscles.csv):
+// its channel names from the header, checked.
+std::vector<std::string> channel_names(const NumericCsv& csv, std::string_view unit_suffix, std::string_view what) {
   const auto& header = csv.header();
   if (header.empty() || header[0] != "time_s")
     throw ReportError(csv.where_header() + "column 1 is '" + (header.empty() ? "" : header[0]) +
                       "'; allowed: time_s, then " + std::string(what));
-  Activity a;
+  std::vector<std::string> names;
   std::map<std::string, std::size_t> seen;
   for (std::size_t c = 1; c < header.size(); ++c) {
     std::string name = header[c];
@@ -278,47 +367,59 @@ Activity sample_at_frames(NumericCsv& csv, const std::vector<double>& frame_time
     if (name.empty() || !seen.emplace(name, c).second)
       throw ReportError(csv.where_header() + "column " + std::to_string(c + 1) + " '" + header[c] +
                         "' is empty or repeated; allowed: time_s, then " + std::string(what) + ", each once");
-    a.names.push_back(std::move(name));
+    names.push_back(std::move(name));
   }
-  if (a.names.empty())
-    throw ReportError(csv.where_header() + "no channels; allowed: time_s, then " + std::string(what));
-  const std::size_t channels = a.names.size();
-  a.values.resize(frame_times.size() * channels);
-  auto assign = [&](std::size_t frame, const std::vector<double>& record) {
-    std::copy(record.begin() + 1, record.end(), a.values.begin() + static_cast<std::ptrdiff_t>(frame * channels));
-  };
-  std::vector<double> previous, current;
-  std::size_t frame = 0;
-  while (csv.next(current)) {
-    const double t = current[0];
-    if (a.records > 0) check_time_order(csv, previous[0], t);
-    // Frames up to this record's time lie between the previous record and this one.
-    while (frame < frame_times.size() && frame_times[frame] <= t) {
-      const bool take_current = a.records == 0 || t - frame_times[frame] < frame_times[frame] - previous[0];
-      assign(frame++, take_current ? current : previous);
-    }
-    previous.swap(current);
-    ++a.records;
-  }
-  if (a.records == 0)
-    throw ReportError(csv.file().string() + ":2: no records; allowed: one record per neural step after the header");
-  while (frame < frame_times.size()) assign(frame++, previous);
-  return a;
+  if (names.empty()) throw ReportError(csv.where_header() + "no channels; allowed: time_s, then " + std::string(what));
+  return names;
 }
 
-// Channels of one kind encoded for the page: uint16 between the overall
-// minimum and maximum, frame-major.
-json encode_channels(const std::vector<double>& values) {
-  double lo = 0.0, hi = 0.0;
-  if (!values.empty()) {
-    const auto [mn, mx] = std::minmax_element(values.begin(), values.end());
-    lo = *mn;
-    hi = *mx;
+// Such a table sampled at the frame times: each frame takes the record whose
+// time is nearest (the earlier one on a tie), so its columns line up with the
+// 3D view's frames. `take` gets each frame's record (time first) in frame
+// order; the return value is the number of records.
+std::size_t sample_at_frames(NumericCsv& csv, const std::vector<double>& frame_times,
+                             const std::function<void(std::span<const double>)>& take) {
+  std::vector<double> previous, current;
+  std::size_t frame = 0, records = 0;
+  while (csv.next(current)) {
+    const double t = current[0];
+    if (records > 0) check_time_order(csv, previous[0], t);
+    // Frames up to this record's time lie between the previous record and this one.
+    while (frame < frame_times.size() && frame_times[frame] <= t) {
+      const bool take_current = records == 0 || t - frame_times[frame] < frame_times[frame] - previous[0];
+      take(take_current ? current : previous);
+      ++frame;
+    }
+    previous.swap(current);
+    ++records;
   }
-  std::vector<std::uint8_t> bytes;
-  bytes.reserve(2 * values.size());
-  for (const double v : values) append_quantised(bytes, v, lo, hi);
-  return {{"encoding", "uint16"}, {"min", lo}, {"max", hi}, {"data", base64_encode(bytes)}};
+  if (records == 0)
+    throw ReportError(csv.file().string() + ":2: no records; allowed: one record per neural step after the header");
+  for (; frame < frame_times.size(); ++frame) take(previous);
+  return records;
+}
+
+// Channels of one kind, frame by frame: `walk` calls its visitor with each
+// frame's values, in the page's channel order.
+using ChannelWalk = std::function<void(const std::function<void(std::span<const double>)>&)>;
+
+// Channels of one kind encoded for the page: uint16 between the overall
+// minimum and maximum, frame-major. The walk runs twice: for the range, then
+// to write.
+json encode_channels(PageData& page, const ChannelWalk& walk) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  walk([&](std::span<const double> values) {
+    for (const double v : values) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  });
+  if (lo > hi) lo = hi = 0.0;
+  return {{"encoding", "uint16"}, {"min", lo}, {"max", hi}, {"data", page.stream([walk, lo, hi](Base64Writer& w) {
+            walk([&](std::span<const double> values) {
+              for (const double v : values) w.quantised(v, lo, hi);
+            });
+          })}};
 }
 
 json encode_times(const std::vector<double>& times) {
@@ -331,21 +432,25 @@ json encode_times(const std::vector<double>& times) {
   return {{"encoding", "float64"}, {"data", base64_encode(bytes)}};
 }
 
-json encode_positions(const Frames& frames) {
+// The kept frames' node positions, quantised within their bounding box.
+json encode_positions(PageData& page, const std::function<void(const KeptRow&)>& walk) {
   std::array<double, 3> lo{}, hi{};
   for (int axis = 0; axis < 3; ++axis) {
     lo[axis] = std::numeric_limits<double>::infinity();
     hi[axis] = -std::numeric_limits<double>::infinity();
   }
-  for (std::size_t i = 0; i < frames.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], frames.positions[i]);
-    hi[i % 3] = std::max(hi[i % 3], frames.positions[i]);
-  }
-  std::vector<std::uint8_t> bytes;
-  bytes.reserve(2 * frames.positions.size());
-  for (std::size_t i = 0; i < frames.positions.size(); ++i)
-    append_quantised(bytes, frames.positions[i], lo[i % 3], hi[i % 3]);
-  return {{"encoding", "uint16-box"}, {"unit", "m"}, {"min", lo}, {"max", hi}, {"data", base64_encode(bytes)}};
+  walk([&](std::span<const double> x) {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      lo[i % 3] = std::min(lo[i % 3], x[i]);
+      hi[i % 3] = std::max(hi[i % 3], x[i]);
+    }
+  });
+  return {{"encoding", "uint16-box"}, {"unit", "m"}, {"min", lo}, {"max", hi},
+          {"data", page.stream([walk, lo, hi](Base64Writer& w) {
+             walk([&](std::span<const double> x) {
+               for (std::size_t i = 0; i < x.size(); ++i) w.quantised(x[i], lo[i % 3], hi[i % 3]);
+             });
+           })}};
 }
 
 const char* quadrant_name(physics::Quadrant q) {
@@ -362,41 +467,46 @@ const char* quadrant_name(physics::Quadrant q) {
 // The 95 muscles' theta at the frames: from muscles.csv (a neural run: the
 // engine's theta), else recomputed from the sine driver of the scene (what the
 // body received), else nothing.
-json muscle_data(const fs::path& run_dir, const scene::Scene& scene, const Frames& frames) {
+json muscle_data(PageData& page, const fs::path& run_dir, const scene::Scene& scene, const Frames& frames) {
   const auto& names = anatomy::muscle_names();
-  std::vector<double> theta(frames.times.size() * anatomy::kMuscleCount);
   json out;
+  ChannelWalk walk;
   const fs::path file = run_dir / "muscles.csv";
   if (fs::exists(file)) {
     NumericCsv csv(file);
     const std::string what = "the 95 body-wall muscles by name (MDL01..24, MDR01..24, MVL01..23, MVR01..24)";
     // Columns by name, checked before the records are read.
     const auto& header = csv.header();
-    std::vector<int> column_of(anatomy::kMuscleCount, -1);
+    std::vector<std::size_t> column_of(anatomy::kMuscleCount, 0);
+    channel_names(csv, "", what);
     for (std::size_t c = 1; c < header.size(); ++c) {
       const int m = anatomy::muscle_index(header[c]);
       if (m < 0)
         throw ReportError(csv.where_header() + "column " + std::to_string(c + 1) + " '" + header[c] +
                           "' is not a body-wall muscle; allowed: time_s, then " + what);
-      column_of[static_cast<std::size_t>(m)] = static_cast<int>(c - 1);
+      column_of[static_cast<std::size_t>(m)] = c;
     }
     for (int m = 0; m < anatomy::kMuscleCount; ++m)
-      if (column_of[static_cast<std::size_t>(m)] < 0)
+      if (column_of[static_cast<std::size_t>(m)] == 0)
         throw ReportError(csv.where_header() + "no column " + names[static_cast<std::size_t>(m)] +
                           "; allowed: time_s, then " + what);
-    const Activity a = sample_at_frames(csv, frames.times, "", what);
-    for (std::size_t f = 0; f < frames.times.size(); ++f)
-      for (int m = 0; m < anatomy::kMuscleCount; ++m)
-        theta[f * anatomy::kMuscleCount + static_cast<std::size_t>(m)] =
-            a.values[f * a.names.size() + static_cast<std::size_t>(column_of[static_cast<std::size_t>(m)])];
+    walk = [file, column_of, &frames](const std::function<void(std::span<const double>)>& visit) {
+      NumericCsv table(file);
+      std::vector<double> theta(anatomy::kMuscleCount);
+      sample_at_frames(table, frames.times, [&](std::span<const double> record) {
+        for (std::size_t m = 0; m < theta.size(); ++m) theta[m] = record[column_of[m]];
+        visit(theta);
+      });
+    };
     out["source"] = "muscles.csv";
     out["quantity"] = "engine theta (the body receives muscle_gain x theta one neural step later)";
   } else if (!scene.neural.enabled) {
-    for (std::size_t f = 0; f < frames.times.size(); ++f) {
-      const physics::VecX t = physics::sine_theta(scene.driver, frames.times[f]);
-      for (int m = 0; m < anatomy::kMuscleCount; ++m)
-        theta[f * anatomy::kMuscleCount + static_cast<std::size_t>(m)] = t[m];
-    }
+    walk = [&scene, &frames](const std::function<void(std::span<const double>)>& visit) {
+      for (const double t : frames.times) {
+        const physics::VecX theta = physics::sine_theta(scene.driver, t);
+        visit(std::span<const double>(theta.data(), static_cast<std::size_t>(theta.size())));
+      }
+    };
     out["source"] = "sine driver";
     out["quantity"] = "theta of the sine driver (seed eq. 7), recomputed from scene.resolved.json";
   } else {
@@ -410,23 +520,23 @@ json muscle_data(const fs::path& run_dir, const scene::Scene& scene, const Frame
   }
   out["quadrants"] = quadrants;
   out["numbers"] = numbers;
-  out["values"] = encode_channels(theta);
+  out["values"] = encode_channels(page, walk);
   return out;
 }
 
-json neuron_data(const fs::path& run_dir, const Frames& frames) {
+json neuron_data(PageData& page, const fs::path& run_dir, const Frames& frames) {
   const fs::path file = run_dir / "neurons.csv";
   if (!fs::exists(file)) return nullptr;
   NumericCsv csv(file);
   // A circuit with every neuron ablated still runs; its page has no neuron panel.
   if (csv.header().size() == 1 && csv.header()[0] == "time_s") return nullptr;
-  Activity a = sample_at_frames(csv, frames.times, "_mV", "V (mV) of each neuron, as NAME_mV");
+  const std::vector<std::string> all = channel_names(csv, "_mV", "V (mV) of each neuron, as NAME_mV");
   // Grouped by class, the classes in order of first appearance, each class's
   // neurons in file order.
   std::vector<std::string> classes;
   std::map<std::string, std::vector<std::size_t>> members;
-  for (std::size_t n = 0; n < a.names.size(); ++n) {
-    std::string c = anatomy::neuron_class(a.names[n]);
+  for (std::size_t n = 0; n < all.size(); ++n) {
+    std::string c = anatomy::neuron_class(all[n]);
     auto [it, fresh] = members.try_emplace(c);
     if (fresh) classes.push_back(c);
     it->second.push_back(n);
@@ -436,15 +546,21 @@ json neuron_data(const fs::path& run_dir, const Frames& frames) {
   for (const std::string& c : classes)
     for (const std::size_t n : members[c]) {
       order.push_back(n);
-      names.push_back(a.names[n]);
+      names.push_back(all[n]);
       class_of.push_back(c);
     }
-  std::vector<double> values(a.values.size());
-  const std::size_t count = a.names.size();
-  for (std::size_t f = 0; f < frames.times.size(); ++f)
-    for (std::size_t i = 0; i < count; ++i) values[f * count + i] = a.values[f * count + order[i]];
+  std::size_t records = 0;
+  const ChannelWalk walk = [file, order, &frames, &records](const std::function<void(std::span<const double>)>& visit) {
+    NumericCsv table(file);
+    std::vector<double> values(order.size());
+    records = sample_at_frames(table, frames.times, [&](std::span<const double> record) {
+      for (std::size_t i = 0; i < order.size(); ++i) values[i] = record[1 + order[i]];
+      visit(values);
+    });
+  };
+  json values = encode_channels(page, walk);
   return {{"source", "neurons.csv"}, {"unit", "mV"}, {"names", names}, {"classes", class_of},
-          {"records", a.records}, {"values", encode_channels(values)}};
+          {"records", records}, {"values", values}};
 }
 
 // stimuli.csv (optional; written by scenes with stimuli): time_s and the
@@ -533,35 +649,20 @@ std::vector<std::size_t> playback_rows(std::size_t recorded_rows, double sim_sec
 }
 
 std::string base64_encode(std::span<const std::uint8_t> bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 3 <= bytes.size(); i += 3) {
-    const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8) | bytes[i + 2];
-    for (int s = 18; s >= 0; s -= 6) out += kAlphabet[(v >> s) & 63];
-  }
-  const std::size_t rest = bytes.size() - i;
-  if (rest > 0) {
-    std::uint32_t v = std::uint32_t{bytes[i]} << 16;
-    if (rest == 2) v |= std::uint32_t{bytes[i + 1]} << 8;
-    out += kAlphabet[(v >> 18) & 63];
-    out += kAlphabet[(v >> 12) & 63];
-    out += rest == 2 ? kAlphabet[(v >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
+  std::ostringstream out;
+  Base64Writer w(out);
+  for (const std::uint8_t b : bytes) w.byte(b);
+  w.finish();
+  return out.str();
 }
 
 void append_quantised(std::vector<std::uint8_t>& out, double value, double lo, double hi) {
-  double q = 0.0;
-  if (hi > lo) q = std::round(std::clamp((value - lo) / (hi - lo), 0.0, 1.0) * 65535.0);
-  const auto bits = static_cast<std::uint16_t>(q);
+  const std::uint16_t bits = quantise(value, lo, hi);
   out.push_back(static_cast<std::uint8_t>(bits & 0xff));
   out.push_back(static_cast<std::uint8_t>(bits >> 8));
 }
 
-std::string render_report(const fs::path& run_dir) {
+void render_report(const fs::path& run_dir, std::ostream& out) {
   const SummaryFile summary = read_summary(run_dir / "summary.json");
   scene::Scene scene;
   try {
@@ -571,8 +672,20 @@ std::string render_report(const fs::path& run_dir) {
   }
   const physics::Model model = physics::Model::worm(scene.physics);
   const physics::Geometry& geometry = model.geometry();
-  const Frames frames = read_trajectory(run_dir / "trajectory.csv", model.node_count(), summary);
+  const fs::path trajectory = run_dir / "trajectory.csv";
+  const Frames frames = read_trajectory(trajectory, model.node_count(), summary, [](std::span<const double>) {});
+  // Each walk reads trajectory.csv again and hands on the kept rows.
+  const auto walk_positions = [&](const KeptRow& kept) {
+    read_trajectory(trajectory, model.node_count(), summary, kept);
+  };
+  const ChannelWalk walk_curvature = [&](const std::function<void(std::span<const double>)>& visit) {
+    walk_positions([&](std::span<const double> x) {
+      const physics::VecX positions = Eigen::Map<const physics::VecX>(x.data(), static_cast<Eigen::Index>(x.size()));
+      visit(analysis::side_curvature(model, positions, scene.pose.side, scene.physics.body.length));
+    });
+  };
 
+  PageData page;
   json data;
   data["format"] = 1;
   std::string title = run_dir.filename().string();
@@ -592,29 +705,44 @@ std::string render_report(const fs::path& run_dir) {
                     {"recorded", frames.recorded_rows},
                     {"stride", frames.stride},
                     {"time_s", encode_times(frames.times)},
-                    {"positions", encode_positions(frames)}};
-  data["muscles"] = muscle_data(run_dir, scene, frames);
-  data["neurons"] = neuron_data(run_dir, frames);
+                    {"positions", encode_positions(page, walk_positions)}};
+  data["kymograph"] = {{"quantity", "midline curvature x body length at each ring, head first (analysis/gait.hpp "
+                                    "side_curvature): + towards the body side that faces along the floor"},
+                       {"rings", geometry.rings.size()},
+                       {"values", encode_channels(page, walk_curvature)}};
+  data["muscles"] = muscle_data(page, run_dir, scene, frames);
+  data["neurons"] = neuron_data(page, run_dir, frames);
   data["stimuli"] = stimulus_data(run_dir, summary.sim_seconds);
   data["driver"] = scene.neural.enabled ? "neural" : "sine";
 
-  std::string html;
-  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  out << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   // The page reaches nothing outside itself.
-  html += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
-          "style-src 'unsafe-inline'; img-src data: blob:\">\n";
-  html += "<title>lockworm report: " + html_escape(title) + "</title>\n</head>\n<body>\n";
-  html += "<noscript>This report needs JavaScript (it runs from this file alone, with no network).</noscript>\n";
-  html += "<script id=\"lockworm-data\" type=\"application/json\">" + script_safe_json(data) + "</script>\n";
-  html += "<script>" + detail::page_script() + "</script>\n</body>\n</html>\n";
-  return html;
+  out << "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
+         "style-src 'unsafe-inline'; img-src data: blob:\">\n";
+  out << "<title>lockworm report: " << html_escape(title) << "</title>\n</head>\n<body>\n";
+  out << "<noscript>This report needs JavaScript (it runs from this file alone, with no network).</noscript>\n";
+  out << "<script id=\"lockworm-data\" type=\"application/json\">";
+  page.write(out, script_safe_json(data));
+  out << "</script>\n";
+  out << "<script>" << detail::page_script() << "</script>\n</body>\n</html>\n";
+}
+
+std::string render_report(const fs::path& run_dir) {
+  std::ostringstream out;
+  render_report(run_dir, out);
+  return out.str();
 }
 
 void write_report(const fs::path& run_dir, const fs::path& html_path) {
-  const std::string html = render_report(run_dir);
   try {
-    run::write_file_atomically(html_path, html);
+    run::PendingPath page(html_path);
+    std::ofstream out(page.partial(), std::ios::binary);
+    if (!out) throw ReportError(page.partial().string() + ": cannot be written");
+    render_report(run_dir, out);
+    out.close();
+    if (!out) throw ReportError(page.partial().string() + ": write failed (disk full?)");
+    page.commit();
   } catch (const run::FileWriteError& e) {
     throw ReportError(e.what());
   }

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -31,7 +32,9 @@ class ReportError : public std::runtime_error {
 // same bytes.
 void write_report(const std::filesystem::path& run_dir, const std::filesystem::path& html_path);
 
-// The page write_report writes, as text.
+// The page write_report writes, to `out` as it is built (its large arrays are
+// read from the run's files as they are written, never held whole), or as text.
+void render_report(const std::filesystem::path& run_dir, std::ostream& out);
 std::string render_report(const std::filesystem::path& run_dir);
 
 // ---- The pieces below are part of the contract with web/ and the tests. ----

@@ -1,7 +1,7 @@
 // Decodes the data the report embeds (report/report.cpp writes it; the
 // encoding is in docs/report.md) and derives what every view shares: node
-// positions in mm, ring centres, the centroid track and the curvature
-// kymograph. Everything here runs once at load; playback only reads it.
+// positions in mm, ring centres and the centroid track, and the curvature
+// kymograph's colour scale. Everything here runs once at load; playback only reads it.
 
 export function decodeBase64(text) {
   const binary = atob(text);
@@ -104,48 +104,18 @@ function percentile(values, fraction) {
   return sorted[Math.min(sorted.length - 1, Math.floor(fraction * sorted.length))];
 }
 
-// Signed curvature of the midline in the floor plane times the body length,
-// per frame and ring (interior rings; the end rings copy their neighbour).
-// Positive: the body bends towards its dorsal side (a worm lying on its side)
-// or its left side (lying ventral), i.e. the side that faces along the floor.
-function curvature(report, frames, rings, lengthMm) {
-  const count = frames.count;
-  const ringCount = rings.length;
-  const values = new Float32Array(count * ringCount);
-  const sideIsDorsal = report.body.lying_on !== 'ventral';
-  for (let f = 0; f < count; f += 1) {
-    const row = f * ringCount;
-    const base = f * ringCount * RING_FRAME;
-    for (let r = 1; r + 1 < ringCount; r += 1) {
-      const a = base + (r - 1) * RING_FRAME;
-      const b = base + r * RING_FRAME;
-      const c = base + (r + 1) * RING_FRAME;
-      const ax = frames.rings[b] - frames.rings[a];
-      const ay = frames.rings[b + 1] - frames.rings[a + 1];
-      const bx = frames.rings[c] - frames.rings[b];
-      const by = frames.rings[c + 1] - frames.rings[b + 1];
-      const la = Math.hypot(ax, ay);
-      const lb = Math.hypot(bx, by);
-      if (la === 0 || lb === 0) continue;
-      const turn = Math.atan2(ax * by - ay * bx, ax * bx + ay * by);
-      // Left normal of the head-to-tail direction, against the body side.
-      const tx = ax / la + bx / lb;
-      const ty = ay / la + by / lb;
-      const sideX = sideIsDorsal ? frames.rings[b + 3] : frames.rings[b + 6];
-      const sideY = sideIsDorsal ? frames.rings[b + 4] : frames.rings[b + 7];
-      const sign = -ty * sideX + tx * sideY >= 0 ? 1 : -1;
-      values[row + r] = (sign * turn * lengthMm) / (0.5 * (la + lb));
-    }
-    if (ringCount > 2) {
-      values[row] = values[row + 1];
-      values[row + ringCount - 1] = values[row + ringCount - 2];
-    }
-  }
-  // The colour scale: 99th percentile of |kappa L| away from the tips, where
-  // three points on the tapered ends give the noisiest curvature.
+// The curvature kymograph, computed by the C++ side (analysis/gait.hpp
+// side_curvature): curvature times body length per frame and ring, + towards
+// the body side that faces along the floor. Here only its colour scale: the
+// 99th percentile of |kappa L| away from the tips, where three points on the
+// tapered ends give the noisiest curvature.
+function kymograph(report, frameCount, ringCount) {
+  const k = report.kymograph;
+  const values = decodeQuantised(k.values.data, k.values.min, k.values.max);
+  if (k.rings !== ringCount || values.length !== frameCount * ringCount) throw new Error('kymograph: wrong length');
   const inner = [];
   const margin = ringCount >= 7 ? 2 : 0;
-  for (let f = 0; f < count; f += 1)
+  for (let f = 0; f < frameCount; f += 1)
     for (let r = margin; r < ringCount - margin; r += 1) inner.push(Math.abs(values[f * ringCount + r]));
   const scale = Math.max(1e-6, percentile(inner, 0.99));
   return { values, scale };
@@ -208,7 +178,7 @@ export function loadReport(report) {
     muscles: null,
     neurons: null,
   };
-  result.kymograph = curvature(report, frames, rings, lengthMm);
+  result.kymograph = kymograph(report, frameCount, ringCount);
   if (report.muscles) {
     const m = report.muscles;
     result.muscles = {
