@@ -10,6 +10,7 @@
 //   lockworm bench tradeoffs [--quick] [--scene F] [--duration S] [--csv F] [--svg F] [--md F]
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -24,6 +25,24 @@
 #include "study/bench_command.hpp"
 
 namespace {
+
+// SIGINT or SIGTERM asks the run to stop at the end of its step (it writes a
+// checkpoint first when checkpoints are on). A second one, with the default
+// action restored, ends the program at once, as a stuck run must allow.
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void request_stop(int signal) { stop_signal = signal; }
+
+void stop_on_signals() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+const char* signal_name(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal"; }
 
 // One line, rewritten in place, only on a terminal: simulated time, the
 // real-time factor so far and the time left at that rate.
@@ -138,6 +157,9 @@ int main(int argc, char** argv) {
   const auto bench = lockworm::study::add_bench_command(app);  // study/bench_command.cpp
 
   CLI11_PARSE(app, argc, argv);
+  // A write past a file-size limit then fails with an error that names the
+  // file, instead of the signal ending the program without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   try {
     if (*bench->bench) return lockworm::study::run_bench_command(*bench);
@@ -157,6 +179,8 @@ int main(int argc, char** argv) {
     }
     lockworm::run::RunOptions options;
     options.checkpoint_every = checkpoint_every;
+    stop_on_signals();
+    options.stop_requested = [] { return stop_signal != 0; };
     options.on_warning = [](const std::string& w) { std::cerr << "lockworm: warning: " << w << '\n'; };
     // The browser report, written with the other outputs before DIR appears.
     options.before_commit = [](const std::filesystem::path& staging) {
@@ -196,6 +220,10 @@ int main(int argc, char** argv) {
     const auto s = lockworm::run::run_scene(scene, out_dir, options);
     if (!quiet) print_result(s, out_dir);
     return 0;
+  } catch (const lockworm::run::RunInterrupted& e) {
+    // The shell's convention for a program ended by a signal: 128 + its number.
+    std::cerr << "lockworm: " << signal_name(stop_signal) << ": " << e.what() << '\n';
+    return 128 + stop_signal;
   } catch (const lockworm::scene::SceneError& e) {
     std::cerr << "lockworm: error: " << e.what() << '\n';
     return 2;

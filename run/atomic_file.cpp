@@ -32,7 +32,8 @@ void write_file_atomically(const fs::path& file, std::string_view bytes) {
     std::ofstream out(pending.partial(), std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.close();
-    if (!out) throw FileWriteError(pending.partial().string() + ": write failed");
+    if (!out)
+      throw FileWriteError(pending.partial().string() + ": write failed (is the disk full, or a file-size limit reached?)");
   }
   pending.commit();
 }

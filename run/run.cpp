@@ -459,14 +459,28 @@ RunSummary complete(SceneRun& run, PendingPath& staging, const fs::path& out_dir
   }
   const fs::path checkpoint = checkpoint_path(out_dir);
   const auto start = std::chrono::steady_clock::now();
+  const auto write_checkpoint = [&] {
+    nlohmann::json j = run.checkpoint(checkpoint);
+    j["checkpoint_every_s"] = options.checkpoint_every;
+    write_checkpoint_file(checkpoint, j);
+    staging.keep();  // the checkpoint needs it, however this run ends
+    if (options.on_checkpoint) options.on_checkpoint(checkpoint);
+  };
   while (run.tick() < run.ticks()) {
     run.advance();
-    if (every > 0 && run.tick() % every == 0 && run.tick() < run.ticks()) {
-      nlohmann::json j = run.checkpoint(checkpoint);
-      j["checkpoint_every_s"] = options.checkpoint_every;
-      write_checkpoint_file(checkpoint, j);
-      staging.keep();  // the checkpoint needs it, however this run ends
-      if (options.on_checkpoint) options.on_checkpoint(checkpoint);
+    if (run.tick() == run.ticks()) break;
+    if (every > 0 && run.tick() % every == 0) write_checkpoint();
+    if (options.stop_requested && options.stop_requested()) {
+      // A stop between the regular checkpoints loses nothing: one more is
+      // written here, at the step the run stopped at.
+      const double t = static_cast<double>(run.tick()) * run.tick_seconds();
+      if (every > 0) {
+        if (run.tick() % every != 0) write_checkpoint();
+        throw RunInterrupted("stopped at " + std::to_string(t) + " s simulated; checkpoint " + checkpoint.string() +
+                                 " written (continue with lockworm resume " + checkpoint.string() + ")",
+                             checkpoint, t);
+      }
+      throw RunInterrupted("stopped at " + std::to_string(t) + " s simulated; no output written", {}, t);
     }
   }
   const auto stop = std::chrono::steady_clock::now();

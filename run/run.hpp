@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "scene/scene.hpp"
 #include "analysis/gait.hpp"
@@ -53,6 +55,22 @@ struct RunOptions {
   double checkpoint_every = 0.0;
   // Called after each checkpoint is written (the tests stop a run here).
   std::function<void(const std::filesystem::path&)> on_checkpoint;
+  // Asked after every step; true stops the run (the CLI's SIGINT and
+  // SIGTERM): with checkpoints on, a checkpoint of the step it stopped at is
+  // written first; then RunInterrupted is thrown and, without a checkpoint,
+  // nothing of the run is left.
+  std::function<bool()> stop_requested;
+};
+
+// A run stopped by stop_requested before its end. checkpoint is the
+// checkpoint written at that step (resume continues from it), or empty when
+// checkpoints were off.
+class RunInterrupted : public std::runtime_error {
+ public:
+  RunInterrupted(const std::string& what, std::filesystem::path checkpoint, double sim_seconds)
+      : std::runtime_error(what), checkpoint(std::move(checkpoint)), sim_seconds(sim_seconds) {}
+  std::filesystem::path checkpoint;
+  double sim_seconds;
 };
 
 // Runs the scene and writes DIR/summary.json, DIR/trajectory.csv and

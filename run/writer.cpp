@@ -26,8 +26,13 @@ class AppendFile {
   const fs::path& file() const { return file_; }
   std::uint64_t flush() {
     out_.flush();
-    if (!out_) throw OutputError(file_.string() + ": write failed");
+    check();
     return static_cast<std::uint64_t>(out_.tellp());
+  }
+  // A row that could not be written (the disk is full, a file-size limit)
+  // ends the run there, not at the next flush, which may be an hour away.
+  void check() const {
+    if (!out_) throw OutputError(file_.string() + ": write failed (is the disk full, or a file-size limit reached?)");
   }
 
  private:
@@ -68,6 +73,7 @@ class CsvTable final : public FileTable {
           row[c]);
     }
     out << '\n';
+    file_.check();
     ++rows_;
   }
   void append(double first, std::span<const double> rest) override {
@@ -75,6 +81,7 @@ class CsvTable final : public FileTable {
     out << first;
     for (const double v : rest) out << ',' << v;
     out << '\n';
+    file_.check();
     ++rows_;
   }
 };
@@ -92,6 +99,7 @@ class F64Table final : public FileTable {
                              std::to_string(columns_));
     file_.out().write(reinterpret_cast<const char*>(&first), sizeof first);
     file_.out().write(reinterpret_cast<const char*>(rest.data()), static_cast<std::streamsize>(rest.size_bytes()));
+    file_.check();
     ++rows_;
   }
 

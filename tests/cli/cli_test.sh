@@ -122,6 +122,16 @@ check "a killed run leaves its checkpoint" "[ -s '$work/cp.checkpoint' ]"
 check "a killed run leaves no output and no partial file" \
   "[ ! -e '$work/cp' ] && [ ! -e '$work/cp.partial' ] && [ ! -e '$work/cp.checkpoint.partial' ]"
 check "a killed run keeps its outputs so far beside the checkpoint" "[ -s '$work/cp.checkpoint-outputs/trajectory.csv' ]"
+# A full disk (here a 16 KiB file-size limit; SIGXFSZ is ignored by lockworm,
+# so the write fails) stops the resumed run with an error naming the file,
+# and leaves the checkpoint and its outputs as they were.
+cp "$work/cp.checkpoint" "$work/cp.checkpoint.copy"
+(ulimit -f 16; exec "$bin" resume "$work/cp.checkpoint" -q) 2>"$work/stderr"
+rc=$?
+check "a full disk stops the run with an error naming the file" \
+  "[ $rc -eq 1 ] && grep -qE 'cp.checkpoint-outputs/[a-z.]+: write failed' '$work/stderr'"
+check "a full disk leaves no output folder" "[ ! -e '$work/cp' ] && [ ! -e '$work/cp.partial' ]"
+check "a full disk leaves the checkpoint unchanged" "cmp -s '$work/cp.checkpoint' '$work/cp.checkpoint.copy'"
 "$bin" resume "$work/cp.checkpoint" -q
 check "resume completes the run" "[ \$? -eq 0 ] && [ -s '$work/cp/summary.json' ]"
 check "the resumed run is byte-identical to the uninterrupted one" "diff -r '$work/cp-straight' '$work/cp' >/dev/null"
@@ -136,6 +146,38 @@ cp "$work/junk.checkpoint" "$work/junk.bin"
 check "resume without --out needs a .checkpoint name" "[ \$? -eq 2 ] && grep -qF -- '--out' '$work/stderr'"
 "$bin" run "$data/neural-short.json" --out "$work/cp-tr" --backend rtl -q --trace "$work/z.fst" --checkpoint-every 0.01 2>"$work/stderr"
 check "--trace with --checkpoint-every is refused" "[ \$? -eq 2 ] && grep -qF 'cannot be resumed' '$work/stderr'"
+
+# SIGINT or SIGTERM ends a run cleanly at the end of its step, with exit
+# status 128 + the signal's number. Without checkpoints nothing is left; with
+# them one more checkpoint is written at that step, and resuming it gives the
+# uninterrupted run's bytes.
+wait_for() { for _ in $(seq 600); do [ -e "$1" ] && return 0; sleep 0.02; done; return 1; }
+"$bin" run "$data/neural-checkpoint.json" --out "$work/int" -q --duration 60 2>"$work/stderr" &
+pid=$!
+wait_for "$work/int.partial/trajectory.csv"
+sleep 0.2
+kill -INT $pid
+wait $pid
+rc=$?
+check "SIGINT ends the run with status 130" "[ $rc -eq 130 ] && grep -qF 'SIGINT: stopped at' '$work/stderr'"
+check "SIGINT without checkpoints leaves nothing" "[ ! -e '$work/int' ] && [ ! -e '$work/int.partial' ] && [ ! -e '$work/int.checkpoint' ]"
+"$bin" run "$data/neural-checkpoint.json" --out "$work/term" -q --checkpoint-every 0.05 2>"$work/stderr" &
+pid=$!
+wait_for "$work/term.checkpoint"
+sleep 0.1
+kill -TERM $pid
+wait $pid
+rc=$?
+check "SIGTERM ends the run with status 143, naming its checkpoint" \
+  "[ $rc -eq 143 ] && grep -qF 'term.checkpoint written' '$work/stderr'"
+check "SIGTERM with checkpoints leaves the checkpoint and no output" "[ -s '$work/term.checkpoint' ] && [ ! -e '$work/term' ]"
+"$bin" resume "$work/term.checkpoint" -q
+check "the run resumed after SIGTERM is byte-identical to the uninterrupted one" \
+  "[ \$? -eq 0 ] && diff -r '$work/cp-straight' '$work/term' >/dev/null"
+(ulimit -f 16; exec "$bin" run "$data/neural-short.json" --out "$work/full" -q) 2>"$work/stderr"
+rc=$?
+check "a full disk stops a run with an error naming the file and leaves nothing" \
+  "[ $rc -ne 0 ] && grep -qF 'full.partial/' '$work/stderr' && grep -qF 'write failed' '$work/stderr' && [ ! -e '$work/full' ] && [ ! -e '$work/full.partial' ]"
 
 # Seeded noise: the same seed gives the same bytes, another seed other ones.
 "$bin" run "$data/neural-noise.json" --out "$work/noise1" -q
