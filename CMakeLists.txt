@@ -10,6 +10,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(LOCKWORM_WERROR "Treat warnings in project code as errors" OFF)
 option(LOCKWORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LOCKWORM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(LOCKWORM_FUZZ "Build only the parsers and their libFuzzer targets (clang; tests/fuzz)" OFF)
 set(LOCKWORM_CONNECTOME_DIR "${PROJECT_SOURCE_DIR}/../shared/data/connectome" CACHE PATH
     "Folder with the published connectome tables (read in place, never copied)")
 
@@ -27,6 +28,18 @@ target_compile_options(lockworm_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(LOCKWORM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The fuzz tree: the parsers and what they reach, instrumented for libFuzzer
+# and the sanitizers, and the fuzz targets; nothing else.
+if(LOCKWORM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+  foreach(stage anatomy hls physics analysis neural stimuli scene)
+    add_subdirectory(${stage})
+  endforeach()
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 enable_testing()

@@ -1,6 +1,6 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo test sanitize bench stability tradeoffs clean
+.PHONY: all deps build demo test sanitize fuzz fuzz-build bench stability tradeoffs clean
 
 DEMO_SCENE ?= scenes/seed-crawl.json
 DEMO_OUT   ?= build/demo
@@ -19,10 +19,24 @@ demo: build
 	build/bin/lockworm run $(DEMO_SCENE) --out $(DEMO_OUT)
 
 # The whole suite: the optimised build, then the unit tests again under
-# AddressSanitizer and UndefinedBehaviorSanitizer.
+# AddressSanitizer and UndefinedBehaviorSanitizer, then each parser's fuzzer
+# briefly (tests/fuzz).
 test: build
 	ctest --preset default
 	$(MAKE) --no-print-directory sanitize
+	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
+
+# The parsers' libFuzzer targets (clang, ASan + UBSan), each run for
+# FUZZ_SECONDS after replaying tests/fuzz/regressions; the corpora grow in
+# build/fuzz/work across runs.
+FUZZ_SECONDS ?= 300
+CONNECTOME_DIR = $(shell sed -n 's/^LOCKWORM_CONNECTOME_DIR:PATH=//p' build/CMakeCache.txt 2>/dev/null)
+fuzz-build: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz
+
+fuzz: build fuzz-build
+	tests/fuzz/run_fuzzers.sh build/fuzz/bin build/bin/lockworm $(FUZZ_SECONDS) build/fuzz/work "$(CONNECTOME_DIR)"
 
 sanitize: deps
 	cmake --preset sanitize

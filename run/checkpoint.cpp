@@ -125,15 +125,26 @@ nlohmann::json read_checkpoint_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw CheckpointError(file.string() + ": cannot open the checkpoint");
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  nlohmann::json doc = nlohmann::json::from_cbor(bytes, true, false);
-  if (doc.is_discarded() || !doc.is_object() || doc.value("format", "") != kFormat)
+  nlohmann::json doc;
+  try {
+    // Even without exceptions asked for, the CBOR reader throws on a length
+    // it cannot allocate (found by tests/fuzz/fuzz_checkpoint).
+    doc = nlohmann::json::from_cbor(bytes, true, false);
+  } catch (const nlohmann::json::exception&) {
+    doc = nlohmann::json(nlohmann::json::value_t::discarded);
+  }
+  if (doc.is_discarded() || !doc.is_object() || !doc.contains("format") || !doc["format"].is_string() ||
+      doc["format"].get<std::string>() != kFormat)
     throw CheckpointError(file.string() + ": not a lockworm checkpoint (written by lockworm run --checkpoint-every)");
-  if (doc.value("version", 0) != kVersion)
-    throw CheckpointError(file.string() + ": checkpoint version " + std::to_string(doc.value("version", 0)) +
+  const nlohmann::json& v = doc["version"];
+  if (!v.is_number_integer())
+    throw CheckpointError(file.string() + ": checkpoint version " + v.dump() + " is not a whole number");
+  const auto version = v.get<std::int64_t>();
+  if (version != kVersion)
+    throw CheckpointError(file.string() + ": checkpoint version " + std::to_string(version) +
                           " is not supported; this lockworm reads version " + std::to_string(kVersion) +
-                          (doc.value("version", 0) < kVersion
-                               ? " (finish that run with the lockworm that wrote it, or run the scene again)"
-                               : ""));
+                          (version < kVersion ? " (finish that run with the lockworm that wrote it, or run the scene again)"
+                                              : ""));
   return doc;
 }
 

@@ -524,14 +524,14 @@ RunSummary resume_run(const fs::path& checkpoint_file, const fs::path& out_dir, 
     throw SceneError("resume: --backend and --trace are fixed by the checkpoint's run");
   check_output_dir(out_dir);
   Scene scene;
+  RunOptions run_options = options;
   try {
     scene = scene::parse_scene(j.at("scene"), j.at("scene_source").get<std::string>());
+    if (scene.neural.enabled) run_options.backend = j.at("backend").get<std::string>();
+    if (run_options.checkpoint_every == 0.0) run_options.checkpoint_every = j.value("checkpoint_every_s", 0.0);
   } catch (const nlohmann::json::exception& e) {
-    throw CheckpointError(checkpoint_file.string() + ": " + e.what());
+    throw CheckpointError(checkpoint_file.string() + ": damaged checkpoint: " + e.what());
   }
-  RunOptions run_options = options;
-  if (scene.neural.enabled) run_options.backend = j.at("backend").get<std::string>();
-  if (run_options.checkpoint_every == 0.0) run_options.checkpoint_every = j.value("checkpoint_every_s", 0.0);
   const std::string backend = run_backend(scene, run_options);
   SceneRun run(scene, backend, run_options);
   try {

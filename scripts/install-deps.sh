@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   verilator iverilog yosys nextpnr-ice40 fpga-icestorm python3
   chromium
+  clang libclang-rt-14-dev
 )
 # The browser report's page is bundled with npm packages (web/), so node and
 # npm are needed. A machine that already has npm (nodesource's nodejs bundles

@@ -219,6 +219,21 @@ TEST_F(BadCheckpoint, TruncatedFileIsRejected) {
   expect_error("not a lockworm checkpoint");
 }
 
+TEST_F(BadCheckpoint, AnImpossibleCborLengthIsNotACheckpoint) {
+  // Found by tests/fuzz/fuzz_checkpoint: a map of 8e18 entries once escaped
+  // as the JSON library's own exception, naming no file. The bytes: a CBOR
+  // map with a 64-bit length and nothing after it.
+  const unsigned char cbor[] = {0xbb, 0x72, 0x63, 0x6b, 0x70, 0x6f, 0x69, 0x6e, 0x74};
+  std::ofstream(checkpoint_path(out_), std::ios::binary).write(reinterpret_cast<const char*>(cbor), sizeof cbor);
+  expect_error("not a lockworm checkpoint");
+}
+
+TEST_F(BadCheckpoint, AVersionThatIsNoNumberIsRejected) {
+  good_["version"] = "3";
+  write(good_);
+  expect_error("version \"3\" is not a whole number");
+}
+
 TEST_F(BadCheckpoint, OtherVersionIsRejected) {
   good_["version"] = 99;
   write(good_);
