@@ -58,8 +58,9 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
     throw NetworkError("motor circuit: units = " + std::to_string(options.units) + "; allowed 2 .. 24");
   if (!(options.field_body_lengths > 0.0 && options.field_body_lengths <= 1.0))
     throw NetworkError("motor circuit: field_body_lengths must be in (0, 1]");
-  if (!(options.oscillator_tau_s >= 0.05 && options.oscillator_tau_s <= 20.0))
-    throw NetworkError("motor circuit: oscillator_tau_s must be in [0.05, 20] s");
+  if (!(options.command_pF > 0.0 && options.command_gap_nS >= 0.0 && options.command_gap_a_nS >= 0.0 &&
+        options.vd_inhibition_nS >= 0.0))
+    throw NetworkError("motor circuit: command_pF must be > 0 and the conductances >= 0");
   if (!(options.muscle_tau_s > 0.0 && options.muscle_tau_s <= 10.0))
     throw NetworkError("motor circuit: muscle_tau_s must be in (0, 10] s");
   Circuit c;
@@ -72,43 +73,14 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
   net.theta_max = 1.0;
   net.muscle_tau_s = options.muscle_tau_s;
 
-  // Command interneurons: 5 pF so that their many gap junctions keep the
-  // per-step gain below one at 1 ms.
-  const int avb = add(net, "AVB", NeuronModel::graded, 5.0);
-  const int ava = add(net, "AVA", NeuronModel::graded, 5.0);
+  // Command interneurons: 50 pF (leak 5 nS) so that the gap junctions to
+  // the 24 motor neurons of their cord load them by a quarter at most; a
+  // lighter AVB follows its motor neurons' latches and pulls every unit into
+  // one synchronous, chattering rhythm.
+  const int avb = add(net, "AVB", NeuronModel::graded, options.command_pF);
+  const int ava = add(net, "AVA", NeuronModel::graded, options.command_pF);
   c.forward_command = {avb};
   c.backward_command = {ava};
-
-  // Half-centre oscillator. OSCD and OSCV rest at -10 mV, above their latch's
-  // on threshold, so whichever is not held down by the other is on; the one
-  // that is on charges its slow neuron (tau = oscillator_tau_s), whose
-  // inhibition finally pushes it below its off threshold and releases the
-  // other. OSCD starts on, which gives the first bend its side.
-  const int osc_d = add(net, "OSCD", NeuronModel::bistable);
-  const int osc_v = add(net, "OSCV", NeuronModel::bistable);
-  const int slow_d = add(net, "SLOWD", NeuronModel::graded);
-  const int slow_v = add(net, "SLOWV", NeuronModel::graded);
-  net.neurons[static_cast<std::size_t>(osc_d)].initially_on = true;
-  const double slow_leak_nS = 1e-3 / options.oscillator_tau_s;  // 1 pF over tau
-  for (int o : {osc_d, osc_v}) net.neurons[static_cast<std::size_t>(o)].rest_mV = -10.0;
-  for (int o : {slow_d, slow_v}) net.neurons[static_cast<std::size_t>(o)].leak_nS = slow_leak_nS;
-  net.chemical.push_back({osc_d, osc_v, SynapseClass::inhibitory, 0.2});
-  net.chemical.push_back({osc_v, osc_d, SynapseClass::inhibitory, 0.2});
-  net.chemical.push_back({osc_d, slow_d, SynapseClass::excitatory, slow_leak_nS});
-  net.chemical.push_back({osc_v, slow_v, SynapseClass::excitatory, slow_leak_nS});
-  net.chemical.push_back({slow_d, osc_d, SynapseClass::inhibitory, 0.1});
-  net.chemical.push_back({slow_v, osc_v, SynapseClass::inhibitory, 0.1});
-  // The oscillator's dorsal half turns a dorsal motor neuron on and the
-  // ventral one off, and vice versa; a neuron only latches when its command
-  // has brought it into its band, so the head unit follows for forward
-  // crawling and the tail unit for backward.
-  const auto follow_oscillator = [&](int dorsal, int ventral) {
-    constexpr double kDrive = 0.1;  // nS
-    net.chemical.push_back({osc_d, dorsal, SynapseClass::excitatory, kDrive});
-    net.chemical.push_back({osc_v, dorsal, SynapseClass::inhibitory, kDrive});
-    net.chemical.push_back({osc_v, ventral, SynapseClass::excitatory, kDrive});
-    net.chemical.push_back({osc_d, ventral, SynapseClass::inhibitory, kDrive});
-  };
 
   // Sensory neurons and their route to the command interneurons. At -45 mV
   // their output is ~0.1 %: an unstimulated worm's commands are unchanged.
@@ -116,8 +88,11 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
     const int n = add(net, name, NeuronModel::graded);
     net.neurons[static_cast<std::size_t>(n)].rest_mV = -45.0;
     c.sensors.push_back({n, sense});
-    net.chemical.push_back({n, excites, SynapseClass::excitatory, nS});
-    if (inhibits >= 0) net.chemical.push_back({n, inhibits, SynapseClass::inhibitory, nS});
+    // The conductances were set against a 5 pF command neuron; they scale
+    // with its size so that a touch moves AVA and AVB as much.
+    const double g = nS * options.command_pF / 5.0;
+    net.chemical.push_back({n, excites, SynapseClass::excitatory, g});
+    if (inhibits >= 0) net.chemical.push_back({n, inhibits, SynapseClass::inhibitory, g});
   };
   sensor("ALM", Sense::gentle_touch_anterior, ava, avb, 2.0);  // the ALML/R pair
   sensor("AVM", Sense::gentle_touch_anterior, ava, avb, 1.0);
@@ -130,8 +105,27 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
   sensor("ASH", Sense::repellent, ava, avb, 1.0);
   sensor("AFD", Sense::warmth, ava, avb, 1.0);
 
+  // The units (Boyle, Berri & Cohen 2012). The rhythm is a proprioceptive
+  // relaxation oscillation, not a clock: a B-type neuron is excited by its
+  // own side's stretch over a field from its unit towards the tail (BBC: 6
+  // of 12 units; here 4, docs/locomotion.md), so when it is on, its side contracts, the field shortens
+  // and the latch drops out at V_off; the opposite side's neuron, released,
+  // bends the body back until the stretch reaches V_on again. How long that
+  // takes is set by the muscle's activation lag and by how fast the body
+  // yields to the medium, so the frequency and the wavelength follow the
+  // load. A-type neurons are the mirror image for backward crawling: field
+  // from the unit towards the head, commanded by AVA.
+  // The D-type cross-inhibition of neurons runs one way, as in the wiring:
+  // DB and DA excite VD (132 and 122 synapses in c302's table), VD inhibits
+  // VB and VA (14, 24), while DD, excited by VB and VA (194, 180), makes no
+  // synapse on DB and 3 on DA. BBC's ventral bias, which keeps the ventral
+  // neuron on while the dorsal one is off, comes here from the command's
+  // gap junctions, which are stronger on the ventral cord: AVB-VB 39 against
+  // AVB-DB 16 contacts, AVA-VA 62 against AVA-DA 40 (c302's counts; one
+  // conductance per contact within each command).
   const int units = options.units;
   const double field = options.field_body_lengths;
+  const double b_gap = options.command_gap_nS;
   for (int u = 0; u < units; ++u) {
     const std::string tag = "_u" + std::to_string(u + 1);
     const int db = add(net, "DB" + tag, NeuronModel::bistable);
@@ -140,33 +134,28 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
     const int va = add(net, "VA" + tag, NeuronModel::bistable);
     const int dd = add(net, "DD" + tag, NeuronModel::graded);
     const int vd = add(net, "VD" + tag, NeuronModel::graded);
+    // BBC start every unit with its dorsal neuron on; here that lasts one
+    // step (V starts at rest, below V_off), and VB, biased up, leads.
+    net.neurons[static_cast<std::size_t>(db)].initially_on = true;
+    net.neurons[static_cast<std::size_t>(da)].initially_on = true;
     const double front = static_cast<double>(u) / units;
     const double back = static_cast<double>(u + 1) / units;
-    // A dorsal neuron senses the ventral side's stretch (a dorsal bend) ahead
-    // of its unit, a ventral neuron the dorsal side's.
-    if (u == 0) {
-      follow_oscillator(db, vb);
-    } else {
-      c.proprioceptors.push_back({db, true, std::max(0.0, front - field), front});
-      c.proprioceptors.push_back({vb, false, std::max(0.0, front - field), front});
-    }
-    if (u == units - 1) {
-      follow_oscillator(da, va);
-    } else {
-      c.proprioceptors.push_back({da, true, back, std::min(1.0, back + field)});
-      c.proprioceptors.push_back({va, false, back, std::min(1.0, back + field)});
-    }
+    // Own side's stretch: a dorsal neuron senses the dorsal muscles.
+    c.proprioceptors.push_back({db, false, front, std::min(1.0, front + field)});
+    c.proprioceptors.push_back({vb, true, front, std::min(1.0, front + field)});
+    c.proprioceptors.push_back({da, false, std::max(0.0, back - field), back});
+    c.proprioceptors.push_back({va, true, std::max(0.0, back - field), back});
 
-    // Commands reach their motor neurons through gap junctions (half of the
-    // command's depolarisation at equal conductance).
-    for (int m : {db, vb}) net.gap.push_back({avb, m, 0.1});
-    for (int m : {da, va}) net.gap.push_back({ava, m, 0.1});
-    // Cross-inhibition: a dorsal excitor drives the ventral D-type neuron,
-    // which relaxes the ventral muscles, and vice versa.
+    net.gap.push_back({avb, db, b_gap});
+    net.gap.push_back({avb, vb, b_gap * 39.0 / 16.0});
+    net.gap.push_back({ava, da, options.command_gap_a_nS});
+    net.gap.push_back({ava, va, options.command_gap_a_nS * 62.0 / 40.0});
     net.chemical.push_back({db, vd, SynapseClass::excitatory, 0.3});
     net.chemical.push_back({da, vd, SynapseClass::excitatory, 0.3});
     net.chemical.push_back({vb, dd, SynapseClass::excitatory, 0.3});
     net.chemical.push_back({va, dd, SynapseClass::excitatory, 0.3});
+    net.chemical.push_back({vd, vb, SynapseClass::inhibitory, options.vd_inhibition_nS});
+    net.chemical.push_back({vd, va, SynapseClass::inhibitory, options.vd_inhibition_nS});
 
     // Each unit owns an equal share of the 24 muscle positions.
     const int first = u * 24 / units + 1;
@@ -214,12 +203,12 @@ Circuit connectome_circuit(const std::filesystem::path& dir) {
     n.model = NeuronModel::bistable;
     n.on_mV = kOn;
     n.off_mV = kOff;
-    // The motor circuit's rule: copy the bend ahead in the direction of
-    // travel (a dorsal neuron senses the ventral side's stretch).
+    // The motor circuit's rule: each senses its own side's stretch, B-type
+    // from its soma towards the tail, A-type towards the head.
     const double at = position(n.name);
     const int id = static_cast<int>(i);
-    if (db || vb) c.proprioceptors.push_back({id, db, std::max(0.0, at - field), at});
-    else c.proprioceptors.push_back({id, da, at, std::min(1.0, at + field)});
+    if (db || vb) c.proprioceptors.push_back({id, vb, at, std::min(1.0, at + field)});
+    else c.proprioceptors.push_back({id, va, std::max(0.0, at - field), at});
   }
   const std::pair<const char*, Sense> senses[] = {
       {"ALML", Sense::gentle_touch_anterior},  {"ALMR", Sense::gentle_touch_anterior},

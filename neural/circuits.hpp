@@ -1,21 +1,23 @@
 // The circuits a scene can run on a neural backend, with what the bridge
 // needs to know about them besides the network: which neurons sense body
 // stretch (and where), which sense touch, and which carry the command drive.
-//  - motor-circuit: written by the project from published descriptions.
-//    Units along the body (Boyle, Berri & Cohen 2012, Front. Comput.
-//    Neurosci. 6:10), each with a dorsal and a ventral B-type (forward) and
-//    A-type (backward) bistable motor neuron that excites its side's muscles
-//    and, through a D-type GABAergic neuron, relaxes the opposite side. AVB
-//    brings the B-type neurons, AVA the A-type, into their bistable band
-//    through gap junctions. The rhythm comes from a half-centre oscillator
-//    (OSCD/OSCV, each tiring through a slow neuron SLOWD/SLOWV) that drives
-//    the head unit's B-type and the tail unit's A-type neurons, standing in
-//    for the head's rhythm generators (Fouad et al. 2018, eLife 7:e29913).
-//    Each other unit copies the bend just ahead of it in the direction of
-//    travel: a B-type neuron is excited by the opposite side's stretch over a
-//    field anterior to its unit, i.e. by a bend towards its own side there
-//    (anterior-to-posterior proprioceptive coupling, Wen et al. 2012, Neuron
-//    76:750); an A-type neuron likewise over a field posterior to its unit.
+//  - motor-circuit: written by the project from published descriptions,
+//    real neuron classes only (AVB and AVA lump their L/R pairs; DB_u3 is
+//    unit 3's copy of the DB class). Units along the body (Boyle, Berri &
+//    Cohen 2012, Front. Comput. Neurosci. 6:10), each with a dorsal and a
+//    ventral B-type (forward) and A-type (backward) bistable motor neuron
+//    that excites its side's muscles, and D-type GABAergic neurons that
+//    relax the opposite side. AVB brings the B-type neurons, AVA the
+//    A-type, into their bistable band through gap junctions. There is no
+//    oscillator: the rhythm is the proprioceptive reflex loop of BBC 2012
+//    (Wen et al. 2012, Neuron 76:750: B-type neurons sense the bend). A
+//    B-type neuron is excited by its own side's stretch over a field from
+//    its unit towards the tail, so its own contraction switches it off and
+//    the opposite side takes over; an A-type neuron likewise over a field
+//    towards the head. Its period is the time the body takes to bend
+//    through the latch's hysteresis band, so it follows the load: the gait
+//    adapts to the medium (docs/locomotion.md has the parameters, their
+//    sources and the measured gaits).
 //    Gentle touch: ALM/AVM (anterior) excite AVA and inhibit AVB, PLM
 //    (posterior) the reverse (Chalfie et al. 1985's touch circuit, without
 //    its AVD/PVC relays), so a touch to the head reverses a forward crawl.
@@ -31,10 +33,6 @@
 //    the nose moves away from the preferred temperature (warming above it,
 //    cooling below it: Mori & Ohshima 1995's thermotaxis, with AFD's
 //    adapting response to temperature change, Clark et al. 2006).
-//    A BBC-style loop, where each unit senses its own side's stretch
-//    posterior to it, chatters at ~25 Hz on this body, which answers a
-//    muscle command within ~10 ms; it needs the slow, drag-dominated body
-//    of their model to oscillate at worm frequencies.
 //  - connectome: the full somatic nervous system (neural/connectome.hpp),
 //    its DB/VB/DA/VA neurons bistable and proprioceptive by the same rule,
 //    the senses on the table's own neurons (ALM/AVM, PLM/PVM, FLP, PVD,
@@ -102,13 +100,19 @@ struct Circuit {
 
 struct MotorCircuitOptions {
   int units = 12;                   // BBC 2012 use 12 units
-  double field_body_lengths = 0.1;  // length of each receptive field
-  // Time constant of the oscillator's slow neurons: it sets the rhythm
-  // (2.5 s gives about 0.55 Hz, the crawling frequency range of the worm).
-  double oscillator_tau_s = 2.5;
-  // Low-pass of muscle activation: how long a bend takes to build, and so
-  // the delay from unit to unit that sets the wavelength.
-  double muscle_tau_s = 0.2;
+  // Each receptive field, from the unit towards the tail (B) or the head
+  // (A). Tuned: BBC use 6 of 12 units; 4 of 12 gives the swimming
+  // wavelength (docs/locomotion.md has the range).
+  double field_body_lengths = 1.0 / 3.0;
+  // Low-pass of muscle activation (BBC's T_muscle): how long a bend takes
+  // to build.
+  double muscle_tau_s = 0.1;
+  // The commands' gap junctions onto the dorsal neurons; the ventral ones
+  // are stronger in the ratio of c302's contact counts (circuits.cpp).
+  double command_gap_nS = 0.04;
+  double command_gap_a_nS = 0.04;
+  double vd_inhibition_nS = 0.2;  // VD -> VB, VA
+  double command_pF = 50.0;       // AVB, AVA
 };
 Circuit motor_circuit(const MotorCircuitOptions& options = {});
 

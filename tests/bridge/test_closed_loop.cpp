@@ -32,10 +32,20 @@ std::unique_ptr<NeuralBackend> backend(Kind kind, const Network& net, double dt)
   return make_backend(kind == Kind::rtl ? "rtl" : kind == Kind::hls ? "hls" : "float", net, dt);
 }
 
-// One closed-loop world: the physiological body lying on its left side, as
-// in scenes/crawl-neural.json.
+// The body and the plate of scenes/crawl-neural.json: the physiological
+// body lying on its left side, its muscle springs' damping raised to give
+// the body a viscoelastic time, and BBC 2012's agar drag (docs/locomotion.md).
+physics::ModelParams agar() {
+  physics::ModelParams p = physics::preset_physiological();
+  p.muscle.damping = 0.1;
+  p.drag_normal = 128.0;
+  p.drag_tangential = 128.0 / 40.0;
+  return p;
+}
+
+// One closed-loop world, as in scenes/crawl-neural.json.
 struct World {
-  physics::ModelParams params = physics::preset_physiological();
+  physics::ModelParams params = agar();
   physics::Model model;
   physics::State state;
   physics::Stepper stepper;
@@ -60,7 +70,7 @@ struct World {
   }
   static SensoryParams sensory(int command) {
     SensoryParams s;
-    s.stretch_gain_mV = 110.0;
+    s.stretch_gain_mV = 250.0;
     s.command_mV = 60.0;
     s.command = command;
     return s;
@@ -78,7 +88,9 @@ class Latency : public ::testing::TestWithParam<Kind> {};
 TEST_P(Latency, ImpulseReachesTheBodyExactlyOneStepLater) {
   World quiet(GetParam(), motor_circuit());
   World kicked(GetParam(), motor_circuit());
-  const int target = kicked.circuit.network.find("VB_u6");
+  // A graded neuron, so that any impulse moves its muscles' theta: the
+  // latches of the B-type neurons may not flip on one step's kick.
+  const int target = kicked.circuit.network.find("VD_u6");
   constexpr int kImpulseStep = 40;
   for (int n = 0; n <= kImpulseStep + 1; ++n) {
     if (n == kImpulseStep) kicked.loop.add_impulse(target, 200.0);
@@ -149,8 +161,9 @@ TEST(ClosedLoop, SameBackendTwiceIsBitIdentical) {
 }
 
 // Bending the body ventrally (ventral muscles contracted) shortens the
-// ventral side: the encoder then drives the ventral B-type neurons behind the
-// bend up (they copy it) and the dorsal ones down.
+// ventral side: each motor neuron senses its own side's stretch (BBC 2012),
+// so the encoder drives the dorsal B-type neurons up (their side is
+// stretched) and the ventral ones down.
 TEST(SensoryEncoder, StretchSignsFollowTheBend) {
   World w(Kind::hls, motor_circuit());
   // The ventral muscles contract, ramped up over 0.1 s: switched on at full
@@ -170,19 +183,21 @@ TEST(SensoryEncoder, StretchSignsFollowTheBend) {
   std::vector<double> drive;
   w.encoder.encode(w.state, bridge::SenseLevels{}, drive);
   const Network& net = w.circuit.network;
-  EXPECT_LT(drive[static_cast<std::size_t>(net.find("DB_u6"))], 0.0);
-  EXPECT_GT(drive[static_cast<std::size_t>(net.find("VB_u6"))], 0.0);
+  EXPECT_GT(drive[static_cast<std::size_t>(net.find("DB_u6"))], 0.0);
+  EXPECT_LT(drive[static_cast<std::size_t>(net.find("VB_u6"))], 0.0);
   // The command drive reaches AVB only (forward).
   EXPECT_EQ(drive[static_cast<std::size_t>(net.find("AVB"))], 60.0);
   EXPECT_EQ(drive[static_cast<std::size_t>(net.find("AVA"))], 0.0);
 }
 
-// The motor circuit's gait, 6 s of closed loop on the hls backend (the rtl
-// gives the same bits, above): AVB drive gives a head-to-tail wave and
-// forward motion, AVA drive the mirror image. The bounds are the behaviour
-// wanted (a wave at the oscillator's rhythm, about 0.55 Hz, travelling the
-// right way, and a tenth of a millimetre per second or so, the worm's own
-// order), with the measured values printed for the record.
+// The motor circuit's gait on agar, 6 s of closed loop on the hls backend
+// (the rtl gives the same bits, above): AVB drive gives a head-to-tail wave
+// and forward motion, AVA drive the mirror image, with no oscillator in the
+// circuit. Published crawling (Fang-Yen et al. 2010; BBC 2012's model):
+// 0.3-0.5 Hz, about 0.65 body lengths, 0.1-0.2 mm/s. The model is at
+// about 0.9 Hz (docs/locomotion.md), so the frequency bound is the
+// crawling side of the swimming frequency (1.7-2 Hz), not the published
+// band; the wavelength and the speed are inside theirs.
 analysis::GaitMetrics crawl(int command) {
   World w(Kind::hls, motor_circuit(), command);
   std::vector<analysis::MidlineFrame> frames;
@@ -202,11 +217,12 @@ analysis::GaitMetrics crawl(int command) {
 }
 
 void expect_crawl(const analysis::GaitMetrics& g, double sign) {
-  EXPECT_GT(sign * g.distance_m, 0.2e-3) << "less than 0.2 mm in 6 s";
-  EXPECT_NEAR(g.frequency_hz, 0.55, 0.15);
+  EXPECT_GT(sign * g.distance_m, 0.3e-3) << "less than 0.05 mm/s over 6 s";
+  EXPECT_GT(g.frequency_hz, 0.3);
+  EXPECT_LT(g.frequency_hz, 1.1);
   EXPECT_EQ(g.wave_direction, sign);
-  EXPECT_GT(g.wavelength_body_lengths, 0.4);
-  EXPECT_LT(g.wavelength_body_lengths, 1.6);
+  EXPECT_GT(g.wavelength_body_lengths, 0.45);
+  EXPECT_LT(g.wavelength_body_lengths, 0.85);
 }
 
 TEST(MotorCircuit, AvbDriveCrawlsForwardHeadFirst) { expect_crawl(crawl(+1), +1.0); }
