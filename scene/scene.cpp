@@ -31,6 +31,15 @@ void read_spring(Reader r, physics::BiphasicSpringParams& s) {
   r.finish();
 }
 
+// Whether the document's driver is the neural one, before the driver is
+// read (its errors are reported there).
+bool drives_neurally(const json& document) {
+  const auto d = document.find("driver");
+  if (d == document.end() || !d->is_object()) return false;
+  const auto t = d->find("type");
+  return t != d->end() && t->is_string() && t->get<std::string>() == "neural";
+}
+
 }  // namespace
 
 Scene parse_scene(const json& document, const std::string& name) {
@@ -43,6 +52,9 @@ Scene parse_scene(const json& document, const std::string& name) {
     const physics::Preset& preset = physics::preset_by_name(w.choice("preset", "seed2014", physics::preset_names()));
     scene.physics = preset.params;
     physics::ModelParams& p = scene.physics;
+    // A neural scene's body gets the muscle damping its circuit needs,
+    // unless worm.muscle_spring.damping says otherwise (read below).
+    if (drives_neurally(document)) p.muscle.damping = kNeuralMuscleDamping;
     p.body.rings = w.integer("rings", p.body.rings, 13, 201);
     p.body.nodes_per_ring = w.integer("nodes_per_ring", p.body.nodes_per_ring, 4, 12);
     if (p.body.nodes_per_ring != 4 && p.body.nodes_per_ring != 6 && p.body.nodes_per_ring != 8 &&

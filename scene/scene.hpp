@@ -31,6 +31,17 @@ struct RunSettings {
 };
 
 // driver.type "neural": a circuit on a neural backend, in closed loop.
+// The muscle springs' damping of a neural scene that does not set
+// worm.muscle_spring.damping (docs/locomotion.md): the body's viscoelastic
+// time, of the order of Sznitman et al. 2010's tissue viscosity over Young's
+// modulus (860 Pa s / 3.8 kPa ~ 0.2 s), which the proprioceptive rhythm
+// needs. On the seed's 1e-3 kg/s, when the B-type latches switch on (step
+// 23 of tests/cli/neural-short.json) the muscles snap the body into the
+// springs' stiff branch within one 1 ms step, the linearised implicit step
+// gains energy and the guard stops the run at step 24; 0.01 kg/s is the
+// least that runs.
+inline constexpr double kNeuralMuscleDamping = 0.1;  // kg/s
+
 struct NeuralDriver {
   bool enabled = false;
   std::string circuit = "motor-circuit";  // motor-circuit | connectome
@@ -42,7 +53,7 @@ struct NeuralDriver {
   int command = 1;                        // +1 forward (AVB), -1 backward (AVA), 0 none
   double neural_dt = 1e-3;                // s, a whole multiple of solver.dt_s
   double muscle_gain = 2000.0;            // physics theta per unit engine theta
-  double stretch_gain_mV = 110.0;
+  double stretch_gain_mV = 250.0;         // the motor circuit's tuned proprioceptive gain (docs/locomotion.md)
   double command_mV = 60.0;
   neural::SenseGains senses;             // driver.senses
   double fpga_clock_hz = 24e6;            // the iCE40 target's clock

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "run/run.hpp"
 #include "scene/scene.hpp"
@@ -23,7 +24,11 @@ namespace fs = std::filesystem;
 
 nlohmann::json run(const std::string& scene_name) {
   const Scene scene = load_scene(fs::path(LOCKWORM_SCENES_DIR) / scene_name);
-  const fs::path out = fs::path(::testing::TempDir()) / ("lockworm-" + scene_name);
+  // One folder per test and process: two tests (or two build trees' ctest)
+  // may run the same scene at once.
+  const fs::path out = fs::path(::testing::TempDir()) /
+                       ("lockworm-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                        "-" + std::to_string(::getpid()) + "-" + scene_name);
   RunOptions options;
   options.backend = "hls";
   run_scene(scene, out, options);

@@ -324,13 +324,29 @@ TEST(Scene, NeuronOverridesApplyByClassThenName) {
   EXPECT_EQ(get("VB_u1").model, neural::NeuronModel::bistable) << "other classes keep theirs";
   EXPECT_EQ(get("AVB").leak_nS, 0.5);
   EXPECT_EQ(get("AVB").capacitance_pF, 4.0);
-  EXPECT_EQ(get("AVA").leak_nS, 0.5) << "AVA keeps its own (5 pF x 0.1 nS/pF)";
+  EXPECT_EQ(get("AVA").leak_nS, 5.0) << "AVA keeps its own (50 pF x 0.1 nS/pF)";
 
   expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"XYZ": {"rest_mV": 0}}}})", "t.json: neurons.overrides: 'XYZ' names no neuron");
   expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {}}}})", "neurons.overrides.AVB: sets nothing");
   expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"model": "spiking"}}}})", "neurons.overrides.AVB.model: 'spiking' is not allowed; allowed: graded, bistable");
   expect_scene_error(R"({"driver": {"type": "neural"}, "neurons": {"overrides": {"AVB": {"rest_mV": 300}}}})", "neurons.overrides.AVB.rest_mV: 300 is out of range");
   expect_scene_error(R"({"neurons": {"noise_mV": 1}})", "t.json: neurons: needs driver.type \"neural\"");
+}
+
+// A neural scene's muscles get the damping the proprioceptive circuit needs
+// (scene.hpp, kNeuralMuscleDamping) unless the scene sets its own; a sine
+// scene keeps the preset's.
+TEST(Scene, NeuralScenesDefaultToTheCircuitsMuscleDamping) {
+  const auto parse = [](const char* text) { return scene::parse_scene(nlohmann::json::parse(text), "t.json"); };
+  const scene::Scene neural = parse(R"({"driver": {"type": "neural"}})");
+  EXPECT_EQ(neural.physics.muscle.damping, scene::kNeuralMuscleDamping);
+  EXPECT_EQ(neural.resolved["worm"]["muscle_spring"]["damping"], scene::kNeuralMuscleDamping) << "recorded";
+  EXPECT_EQ(neural.physics.ring.damping, physics::preset_seed2014().ring.damping) << "the rings keep theirs";
+  EXPECT_EQ(parse(R"({"worm": {"muscle_spring": {"damping": 0.002}}, "driver": {"type": "neural"}})")
+                .physics.muscle.damping, 0.002);
+  EXPECT_EQ(parse(R"({})").physics.muscle.damping, physics::preset_seed2014().muscle.damping);
+  EXPECT_EQ(parse(R"({"worm": {"preset": "physiological"}, "driver": {"type": "sine"}})").physics.muscle.damping,
+            physics::preset_physiological().muscle.damping);
 }
 
 // The noise is a pure function of (seed, step, neuron): standard normal,
