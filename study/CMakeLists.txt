@@ -1,6 +1,6 @@
 # Measured studies of the simulator: `lockworm bench tradeoffs`, the
 # speed/accuracy trade-off of every knob (docs/tradeoffs.md).
-add_library(lockworm_study STATIC tradeoffs.cpp bench_command.cpp)
+add_library(lockworm_study STATIC tradeoffs.cpp study_files.cpp bench_command.cpp)
 target_include_directories(lockworm_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lockworm_study PUBLIC lockworm_run CLI11::CLI11
                       PRIVATE lockworm_engine lockworm_warnings)

@@ -1,5 +1,7 @@
 #include "study/tradeoffs.hpp"
 
+#include "study/study_files.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -270,11 +272,7 @@ std::string csv_quote(const std::string& s) {
 }
 
 void write_csv(const fs::path& file, const std::vector<SettingResult>& rows) {
-  std::ofstream out(file);
-  if (!out) throw StudyError("--csv: cannot write " + file.string());
-  out << std::setprecision(6);
-  for (std::size_t i = 0; i < kColumns.size(); ++i) out << (i ? "," : "") << kColumns[i];
-  out << '\n';
+  std::ofstream out = open_csv(file, kColumns);
   for (const SettingResult& r : rows) {
     out << csv_quote(r.axis) << ',' << csv_quote(r.name) << ',' << r.backend << ',' << csv_quote(r.engine_formats) << ','
         << r.integrator << ',' << r.dt
@@ -457,16 +455,8 @@ std::vector<SettingResult> run_tradeoffs(const StudyOptions& options) {
   if (duration < 2 * kSamplePeriod)
     throw StudyError("--duration: " + std::to_string(duration) + " s is too short; allowed: at least " +
                      std::to_string(2 * kSamplePeriod) + " s");
-  if (!fs::is_regular_file(options.scene))
-    throw StudyError("--scene: " + options.scene.string() + " is not a file (default: scenes/crawl-neural.json, "
-                     "relative to the working folder)");
-  const scene::Scene base = scene::load_scene(options.scene);
-  if (!base.neural.enabled)
-    throw StudyError("--scene: " + options.scene.string() + " has driver.type sine; the study needs a neural scene");
-  for (const fs::path& p : {options.csv, options.svg, options.markdown}) {
-    const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    if (!fs::is_directory(parent)) throw StudyError(p.string() + ": folder " + parent.string() + " does not exist");
-  }
+  const scene::Scene base = load_neural_scene(options.scene, "the study");
+  require_output_folders({options.csv, options.svg, options.markdown});
 
   std::vector<SettingResult> rows;
   std::optional<Trace> reference;
