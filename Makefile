@@ -1,6 +1,6 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo test sanitize bench stability tradeoffs clean
+.PHONY: all deps build demo test sanitize bench stability tradeoffs gait clean
 
 DEMO_SCENE ?= scenes/seed-crawl.json
 DEMO_OUT   ?= build/demo
@@ -41,6 +41,11 @@ stability: build
 # and the measured section of docs/tradeoffs.md (about 15 minutes).
 tradeoffs: build
 	build/bin/lockworm bench tradeoffs
+
+# The gait adaptation sweep, water to agar on hls: rewrites docs/gait.csv
+# and docs/gait.svg (about a minute; docs/locomotion.md).
+gait: build
+	build/bin/lockworm bench gait --csv docs/gait.csv --svg docs/gait.svg
 
 clean:
 	rm -rf build

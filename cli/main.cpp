@@ -8,6 +8,7 @@
 //   lockworm --version
 //   lockworm report DIR        (rebuilds DIR/report.html from the run's files)
 //   lockworm bench tradeoffs [--quick] [--scene F] [--duration S] [--csv F] [--svg F] [--md F]
+//   lockworm bench gait [--scene F] [--viscosities V,V,...] [--duration S] [--backend B] [--csv F] [--svg F]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>

@@ -20,10 +20,32 @@ std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app) {
   c->tradeoffs->add_option("--md", o.markdown,
                            "Markdown file whose tradeoffs section is (re)written (default docs/tradeoffs.md)");
   c->tradeoffs->add_flag("-q,--quiet", c->quiet, "No progress lines");
+
+  c->gait = c->bench->add_subcommand(
+      "gait", "Gait adaptation: one circuit and parameter set from water to agar; writes a CSV and an SVG");
+  GaitOptions& g = c->gait_options;
+  c->gait->add_option("--scene", g.scene, "Neural scene on agar (default scenes/crawl-neural.json)");
+  c->gait->add_option("--viscosities", g.viscosities,
+                      "Liquid viscosities in Pa s, water first (default 1e-3 to 30, half a decade apart); agar follows")
+      ->delimiter(',');
+  c->gait->add_option("--duration", g.duration, "Simulated seconds per load (default 6)")->check(CLI::PositiveNumber);
+  c->gait->add_option("--backend", g.backend, "Neural backend (default hls)")->check(CLI::IsMember({"hls", "rtl", "float"}));
+  c->gait->add_option("--csv", g.csv, "CSV output (default docs/gait.csv)");
+  c->gait->add_option("--svg", g.svg, "Plot output (default docs/gait.svg)");
+  c->gait->add_flag("-q,--quiet", c->quiet, "No progress lines");
   return c;
 }
 
 int run_bench_command(const BenchCommand& command) {
+  if (*command.gait) {
+    GaitOptions options = command.gait_options;
+    if (!command.quiet) options.on_progress = [](const std::string& line) { std::cerr << "  " << line << std::endl; };
+    const auto points = run_gait_sweep(options);
+    if (!command.quiet)
+      std::cout << "gait: " << points.size() << " loads; " << options.csv.string() << ", " << options.svg.string()
+                << '\n';
+    return 0;
+  }
   StudyOptions options = command.options;
   if (!command.quiet) options.on_progress = [](const std::string& line) { std::cerr << "  " << line << std::endl; };
   const auto rows = run_tradeoffs(options);

@@ -58,6 +58,11 @@ lockworm_test(test_experiments SOURCES run/test_experiments.cpp run/test_sensory
               LIBS lockworm_run LABELS system)
 target_compile_definitions(test_experiments PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
+# `lockworm bench gait`'s sweep at its two ends, 3 s a load (about 5 s; the
+# full sweep is `make gait`).
+lockworm_test(test_gait_sweep SOURCES study/test_gait_sweep.cpp LIBS lockworm_study LABELS system)
+target_compile_definitions(test_gait_sweep PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
 # The browser report: its data encoding (unit), a real page in headless
 # Chromium and the size budget (system).
 add_subdirectory(report)
