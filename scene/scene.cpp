@@ -234,6 +234,8 @@ void apply_setting(json& document, const std::string& assignment) {
   json value;
   try {
     value = json::parse(text);
+  } catch (const json::out_of_range& e) {
+    throw SceneError("--set '" + assignment + "': " + e.what() + "; allowed: a number a double can hold");
   } catch (const json::parse_error&) {
     value = text;  // a bare word
   }
@@ -247,7 +249,7 @@ void apply_setting(json& document, const std::string& assignment) {
     if (node->is_array()) {
       // An index into an array the scene has (stimuli.0.time_s).
       std::size_t index = 0;
-      const bool number = !key.empty() && key.find_first_not_of("0123456789") == std::string::npos;
+      const bool number = !key.empty() && key.size() < 10 && key.find_first_not_of("0123456789") == std::string::npos;
       if (number) index = std::stoul(key);
       if (!number || index >= node->size())
         throw SceneError("--set '" + assignment + "': " + walked + " is an array of " + std::to_string(node->size()) +
@@ -271,7 +273,9 @@ json read_scene_document(const std::filesystem::path& file) {
   if (!in) throw SceneError(file.string() + ": cannot open the scene file");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double
+    // (found by tests/fuzz/fuzz_scene).
     throw SceneError(file.string() + ": not valid JSON: " + e.what());
   }
 }

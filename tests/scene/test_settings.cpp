@@ -42,6 +42,24 @@ TEST(Settings, MalformedSettingsNameThemselves) {
   EXPECT_NE(error_of(doc, "worm.rings.x=3").find("worm.rings is not an object"), std::string::npos);
   EXPECT_NE(error_of(doc, "stimuli.3.time_s=1").find("stimuli is an array of 1; '3' is not one of its indices"),
             std::string::npos);
+  // Too large for an index or for a double: an error, not an escaped exception.
+  EXPECT_NE(error_of(doc, "stimuli.99999999999999999999.time_s=1").find("is not one of its indices"),
+            std::string::npos);
+  EXPECT_NE(error_of(doc, "worm.rings=1e999").find("a number a double can hold"), std::string::npos);
+}
+
+// Found by tests/fuzz/fuzz_scene: a number too large for a double is a
+// syntax error naming the file, as any other.
+TEST(Settings, ANumberTooLargeForADoubleIsInvalidJson) {
+  const auto file = std::filesystem::path(::testing::TempDir()) / "lockworm-overflow.json";
+  std::ofstream(file) << R"({"worm": {"rings": 210E8000000000}})";
+  std::string what;
+  try {
+    load_scene(file);
+  } catch (const SceneError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("lockworm-overflow.json: not valid JSON"), std::string::npos) << what;
 }
 
 // The changed document is checked like a file, and the error says it was changed.
