@@ -213,6 +213,43 @@ Vec3 solve_local(const LocalBlock& blk, const Vec3& b, const Vec3& p_start) {
   return q;
 }
 
+// The natural-map residual of the NCP at p, with u = u_free + W p: zero
+// exactly at a solution, whatever the solver. Per contact, in impulse units
+// (rho = 1 / W_nn turns a velocity into the impulse that would cancel it):
+//   Signorini: p_n - max(0, p_n - rho (u_n + gap/dt));
+//   Coulomb, in the scaled space q = D^-1 p_t where the ellipse is the disk
+//   |q| <= p_n: q - proj_disk(q - rho D u_t), which vanishes exactly when
+//   p_t is inside the ellipse and -u_t lies in its normal cone there (stick,
+//   or slip opposing the motion on the boundary: maximum dissipation).
+// The largest over the contacts, over the largest impulse.
+double complementarity_residual(const std::vector<LocalBlock>& blocks, const VecX& p, const VecX& u) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const LocalBlock& b = blocks[i];
+    if (b.inert) continue;
+    const auto k = static_cast<Eigen::Index>(3 * i);
+    const double rho = 1.0 / b.w(0, 0);
+    const double pn = p(k);
+    double r = std::abs(pn - std::max(0.0, pn - rho * (u(k) + b.bias)));
+    Vec2 q = Vec2::Zero(), z = Vec2::Zero();
+    for (int t = 0; t < 2; ++t) {
+      const double pt = p(k + 1 + t);
+      if (b.mu(t) > 0.0) {
+        q(t) = pt / b.mu(t);
+        z(t) = q(t) - rho * b.mu(t) * u(k + 1 + t);
+      } else {
+        r = std::max(r, std::abs(pt));  // no friction this way: no impulse
+      }
+    }
+    const double radius = std::max(pn, 0.0);
+    const double zn = z.norm();
+    const Vec2 projected = zn > radius ? Vec2(z * (radius / zn)) : z;
+    r = std::max(r, (q - projected).cwiseAbs().maxCoeff());
+    worst = std::max(worst, r);
+  }
+  return worst / (p.cwiseAbs().maxCoeff() + std::numeric_limits<double>::min());
+}
+
 }  // namespace
 
 NcpResult solve_contact_ncp(const ContactProblem& problem, const NcpSettings& settings,
@@ -257,7 +294,8 @@ NcpResult solve_contact_ncp(const ContactProblem& problem, const NcpSettings& se
     }
     res.iterations = sweep + 1;
     res.residual = max_change / (p.cwiseAbs().maxCoeff() + kTiny);
-    if (res.residual <= settings.tolerance) {
+    res.complementarity = complementarity_residual(blocks, p, u);
+    if (res.complementarity <= settings.tolerance) {
       res.converged = true;
       break;
     }

@@ -38,8 +38,8 @@ struct ContactProblem {
 
 struct NcpSettings {
   int max_iterations = 200;
-  // Stop when the largest change of an impulse in one sweep falls below
-  // tolerance x (largest impulse + tiny), i.e. a relative tolerance.
+  // Stop when the complementarity residual (NcpResult::complementarity) is
+  // at most this.
   double tolerance = 1e-10;
 };
 
@@ -47,7 +47,11 @@ struct NcpResult {
   VecX impulse;          // p, 3m, same layout as free_velocity
   int iterations = 0;    // sweeps done
   double residual = 0.0; // last relative impulse change
-  bool converged = false;
+  // How far p is from solving the NCP: the natural-map residual, largest
+  // over the contacts, over the largest impulse (see contact.cpp). Zero
+  // exactly at a solution, whatever the solver.
+  double complementarity = 0.0;
+  bool converged = false;  // complementarity <= tolerance within max_iterations
 };
 
 // Projected Gauss-Seidel over the contact points, started from warm_start

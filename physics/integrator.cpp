@@ -329,6 +329,14 @@ void Stepper::step(State& s) {
     impulse = result.impulse;
     s.contact_sweeps = result.iterations;
     s.contact_converged = result.converged;
+    s.contact_residual = result.complementarity;
+    if (!result.converged && p.on_unconverged == ModelParams::Unconverged::error)
+      throw DivergenceError(s.step, s.time, -1,
+                            "the contact solve did not converge in " + std::to_string(result.iterations) +
+                                " sweeps (complementarity residual " + scientific(result.complementarity) +
+                                " > contact_tolerance " + scientific(p.contact_tolerance) +
+                                "); raise solver.contact_iterations or contact_tolerance, or set "
+                                "solver.on_unconverged to warn");
     nodes.reserve(static_cast<std::size_t>(mc));
     for (const ContactPoint& c : contact.points) nodes.push_back(c.node);
     if (implicit)
@@ -338,6 +346,7 @@ void Stepper::step(State& s) {
   } else {
     s.contact_sweeps = 0;
     s.contact_converged = true;
+    s.contact_residual = 0.0;
   }
   // The energy guard. Over the step theta is fixed; springs, FEM and gravity
   // conserve energy, dashpots and drag dissipate it, and the contact

@@ -47,6 +47,7 @@ struct State {
   int linear_iterations = 0;  // CG iterations of the free motion (0 for direct solves)
   int contact_sweeps = 0;
   bool contact_converged = true;
+  double contact_residual = 0.0;  // the contact solve's complementarity residual (contact.hpp)
 };
 
 // Thrown by the divergence guard: the run stops at the offending step.

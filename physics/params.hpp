@@ -77,8 +77,19 @@ struct ModelParams {
   // axis. Zero when the medium has none (air, dry plate).
   double drag_tangential = 0.0;  // Pa s (= N s / m^2)
   double drag_normal = 0.0;      // Pa s
-  int contact_iterations = 100;   // projected Gauss-Seidel sweeps at most
-  double contact_tolerance = 1e-6;  // relative change of the impulses in one sweep
+  // The contact solve sweeps until its complementarity residual (how far the
+  // impulses are from solving Signorini-Coulomb, over the largest impulse;
+  // physics/contact.cpp) is at most contact_tolerance, for at most
+  // contact_iterations sweeps. 1e-3: in seed-crawl.json the crawl speed is
+  // then within 0.9 % of a solve to 2e-5, in 11 sweeps on average; the
+  // hardest steps of the test scenes need up to 619 (docs/physics.md,
+  // "Contact convergence").
+  int contact_iterations = 1000;
+  double contact_tolerance = 1e-3;
+  // A step whose contact solve stops at the cap unconverged: the run warns
+  // once and counts it (warn), or stops with DivergenceError (error).
+  enum class Unconverged { warn, error };
+  Unconverged on_unconverged = Unconverged::warn;
 
   IntegratorKind integrator = IntegratorKind::implicit_euler_cholmod;
   double dt = 1.0e-3;             // s

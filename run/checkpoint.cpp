@@ -15,7 +15,9 @@ constexpr const char* kFormat = "lockworm-checkpoint";
 // 2: the energy guard's scale in the body state. 3: the outputs stay in the
 // staging folder the checkpoint names; it keeps their positions only; the
 // stimuli's state by scene index and the encoder's adaptation by name.
-constexpr int kVersion = 3;
+// 4: the contact solve's complementarity residual, in the body state and the
+// run's summary.
+constexpr int kVersion = 4;
 
 nlohmann::json vec(const physics::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -45,7 +47,8 @@ nlohmann::json to_json(const physics::State& s) {
           {"energy_scale", s.energy_scale},
           {"linear_iterations", s.linear_iterations},
           {"contact_sweeps", s.contact_sweeps},
-          {"contact_converged", s.contact_converged}};
+          {"contact_converged", s.contact_converged},
+          {"contact_residual", s.contact_residual}};
 }
 
 physics::State state_from_json(const nlohmann::json& j, int node_count, const std::string& what) {
@@ -63,6 +66,7 @@ physics::State state_from_json(const nlohmann::json& j, int node_count, const st
   s.linear_iterations = j.at("linear_iterations").get<int>();
   s.contact_sweeps = j.at("contact_sweeps").get<int>();
   s.contact_converged = j.at("contact_converged").get<bool>();
+  s.contact_residual = j.at("contact_residual").get<double>();
   const Eigen::Index dofs = 3 * static_cast<Eigen::Index>(node_count);
   if (s.x.size() != dofs || s.v.size() != dofs)
     throw CheckpointError(what + ": the body has " + std::to_string(s.x.size() / 3) + " nodes; the scene's has " +

@@ -168,7 +168,18 @@ class SceneRun {
     }
     summary_.max_contacts = std::max(summary_.max_contacts, static_cast<int>(state_.contact_nodes.size()));
     summary_.max_contact_sweeps = std::max(summary_.max_contact_sweeps, state_.contact_sweeps);
-    if (!state_.contact_converged) ++summary_.unconverged_contact_steps;
+    summary_.worst_contact_residual = std::max(summary_.worst_contact_residual, state_.contact_residual);
+    if (!state_.contact_converged) {
+      // solver.on_unconverged "error" stops in the integrator; "warn" says so
+      // once and counts every such step in the summary.
+      if (summary_.unconverged_contact_steps++ == 0 && options_.on_warning)
+        options_.on_warning("step " + std::to_string(state_.step) + " (t = " + std::to_string(state_.time) +
+                            " s): the contact solve stopped at solver.contact_iterations (" +
+                            std::to_string(scene_.physics.contact_iterations) + ") with complementarity residual " +
+                            std::to_string(state_.contact_residual) + " > contact_tolerance " +
+                            std::to_string(scene_.physics.contact_tolerance) +
+                            "; summary.json counts every such step (unconverged_contact_steps)");
+    }
     linear_iterations_ += state_.linear_iterations;
     ++tick_;
     const std::int64_t done = tick_ * per_tick_;
@@ -195,6 +206,7 @@ class SceneRun {
     j["run"] = {{"max_contacts", summary_.max_contacts},
                 {"max_contact_sweeps", summary_.max_contact_sweeps},
                 {"unconverged_contact_steps", summary_.unconverged_contact_steps},
+                {"worst_contact_residual", summary_.worst_contact_residual},
                 {"cycles_per_step", summary_.cycles_per_step},
                 {"engine_cycles", summary_.engine_cycles},
                 {"deadline_slack_ns", summary_.deadline_slack_ns},
@@ -230,6 +242,7 @@ class SceneRun {
     summary_.max_contacts = r.at("max_contacts").get<int>();
     summary_.max_contact_sweeps = r.at("max_contact_sweeps").get<int>();
     summary_.unconverged_contact_steps = r.at("unconverged_contact_steps").get<std::int64_t>();
+    summary_.worst_contact_residual = r.at("worst_contact_residual").get<double>();
     summary_.cycles_per_step = r.at("cycles_per_step").get<std::uint32_t>();
     summary_.engine_cycles = r.at("engine_cycles").get<std::uint64_t>();
     summary_.deadline_slack_ns = r.at("deadline_slack_ns").get<double>();
@@ -302,6 +315,7 @@ class SceneRun {
     j["max_contacts"] = summary.max_contacts;
     j["max_contact_sweeps"] = summary.max_contact_sweeps;
     j["unconverged_contact_steps"] = summary.unconverged_contact_steps;
+    j["worst_contact_residual"] = summary.worst_contact_residual;
     j["mean_linear_iterations"] = summary.mean_linear_iterations;
     j["trajectory"] = {{"file", "trajectory.csv"}, {"every_steps", scene_.run.trajectory_every},
                        {"columns", "time_s then x, y, z (m) of every node"}};

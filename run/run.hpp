@@ -25,6 +25,7 @@ struct RunSummary {
   int max_contacts = 0;
   int max_contact_sweeps = 0;
   std::int64_t unconverged_contact_steps = 0;
+  double worst_contact_residual = 0.0;  // largest complementarity residual of a step's contact solve
   double mean_linear_iterations = 0.0;
   // Neural driver only.
   std::string backend;

@@ -99,6 +99,9 @@ Scene parse_scene(const json& document, const std::string& name) {
     p.cg_max_iterations = s.integer("cg_max_iterations", p.cg_max_iterations, 1, 1000000);
     p.contact_iterations = s.integer("contact_iterations", p.contact_iterations, 1, 100000);
     p.contact_tolerance = s.number("contact_tolerance", p.contact_tolerance, 1e-15, 1e-1, "1e-15..0.1");
+    p.on_unconverged = s.choice("on_unconverged", "warn", {"warn", "error"}) == "error"
+                           ? physics::ModelParams::Unconverged::error
+                           : physics::ModelParams::Unconverged::warn;
     p.energy_tolerance = s.number("energy_tolerance", p.energy_tolerance, 1e-6, 1e9, "1e-6..1e9");
     s.finish();
   }

@@ -179,6 +179,17 @@ rc=$?
 check "a full disk stops a run with an error naming the file and leaves nothing" \
   "[ $rc -ne 0 ] && grep -qF 'full.partial/' '$work/stderr' && grep -qF 'write failed' '$work/stderr' && [ ! -e '$work/full' ] && [ ! -e '$work/full.partial' ]"
 
+# A contact solve that cannot converge in its sweeps: a warning once and a
+# count by default, an error naming the step with solver.on_unconverged.
+"$bin" run "$data/short-crawl.json" --out "$work/nc-warn" -q --set solver.contact_iterations=1 2>"$work/stderr"
+check "an unconverged contact solve warns once" \
+  "[ \$? -eq 0 ] && [ \$(grep -c 'the contact solve stopped at solver.contact_iterations' '$work/stderr') -eq 1 ]"
+check "the summary counts the unconverged steps and the worst residual" \
+  "grep -q '\"unconverged_contact_steps\": [1-9]' '$work/nc-warn/summary.json' && grep -q '\"worst_contact_residual\"' '$work/nc-warn/summary.json'"
+"$bin" run "$data/short-crawl.json" --out "$work/nc-err" -q --set solver.contact_iterations=1 --set solver.on_unconverged=error 2>"$work/stderr"
+check "solver.on_unconverged=error stops the run naming the step" \
+  "[ \$? -eq 1 ] && grep -qE 'step [0-9]+.*the contact solve did not converge in 1 sweeps' '$work/stderr' && [ ! -e '$work/nc-err' ]"
+
 # Seeded noise: the same seed gives the same bytes, another seed other ones.
 "$bin" run "$data/neural-noise.json" --out "$work/noise1" -q
 "$bin" run "$data/neural-noise.json" --out "$work/noise1b" -q

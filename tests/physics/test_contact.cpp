@@ -400,6 +400,38 @@ TEST(ContactNcp, CoupledFrictionSatisfiesAllConditions) {
   EXPECT_GT(n.slip, 0);
 }
 
+// The residual the sweeps stop on falls as they go and vanishes at the
+// solution that check_ncp_conditions verifies independently; a looser
+// tolerance stops earlier, within it.
+TEST(ContactNcp, ComplementarityResidualMeasuresTheDistanceFromTheSolution) {
+  const ContactProblem pr = random_problem(12, 7u, 0.3, 0.8);
+  NcpSettings st;
+  st.tolerance = 1e-14;
+  std::vector<double> residuals;
+  for (const int sweeps : {2, 20, 5000}) {
+    st.max_iterations = sweeps;
+    residuals.push_back(solve(pr, st).complementarity);
+  }
+  EXPECT_GT(residuals[0], 1e-3);
+  EXPECT_LT(residuals[1], residuals[0]);
+  EXPECT_LE(residuals[2], 1e-14);
+  st.max_iterations = 2;
+  EXPECT_FALSE(solve(pr, st).converged);
+
+  st.max_iterations = 5000;
+  const NcpResult exact = solve(pr, st);
+  ASSERT_TRUE(exact.converged);
+  check_ncp_conditions(pr, exact.impulse);
+  st.tolerance = 1e-3;
+  const NcpResult loose = solve(pr, st);
+  ASSERT_TRUE(loose.converged);
+  EXPECT_LE(loose.complementarity, 1e-3);
+  EXPECT_LT(loose.iterations, exact.iterations);
+  // Within a few times the tolerance of the exact impulses (the sweeps'
+  // contraction is far from 1 on this problem).
+  EXPECT_LE((loose.impulse - exact.impulse).cwiseAbs().maxCoeff(), 1e-2 * exact.impulse.cwiseAbs().maxCoeff());
+}
+
 TEST(ContactNcp, WarmStartFromSolutionConvergesImmediately) {
   const ContactProblem pr = random_problem(12, 7u, 0.3, 0.8);
   NcpSettings st;

@@ -242,13 +242,17 @@ TEST(ObstacleContact, FloorAndPillarContactsOfOneNodeAreWarmStartedSeparately) {
   EXPECT_TRUE(s.contact_converged);
 
   // Swapping the two stored impulses (what node-only keying would do to one
-  // of them) costs sweeps but not the answer.
+  // of them) does not change the answer. (It no longer costs a sweep: the
+  // sweeps stop on the complementarity residual, and these two contacts are
+  // uncoupled, the floor frictionless and its normal across the pillar's, so
+  // one exact sweep solves them from any start; the keyed start is told by
+  // the impulses of the step above and the one sweep it needs.)
   lp::State swapped = s;
   const lp::Vec3 floor_impulse = swapped.contact_impulse.segment<3>(0);
   swapped.contact_impulse.segment<3>(0) = swapped.contact_impulse.segment<3>(3);
   swapped.contact_impulse.segment<3>(3) = floor_impulse;
   stepper.step(swapped);
-  EXPECT_GT(swapped.contact_sweeps, 1);
+  EXPECT_TRUE(swapped.contact_converged);
   EXPECT_NEAR(swapped.contact_impulse[0], floor_pn, 1e-9 * floor_pn);
   EXPECT_NEAR(swapped.contact_impulse[3], pillar_pn, 1e-9 * pillar_pn);
   EXPECT_LE(swapped.x[0], 1e-15);  // not inside the pillar

@@ -150,23 +150,30 @@ TEST(ObstacleScene, LiquidSceneSolvesPillarContactsWithoutAFloor) {
   // Pushed towards the pillar (+y) by a uniform field in place of the
   // (absent) gravity; the drag lets it drift at about 2 cm/s.
   s.physics.gravity = physics::Vec3(0.0, 10.0, 0.0);
-  const physics::Model m = physics::Model::worm(s.physics);
-  physics::Stepper stepper(m);
-  physics::State state = m.initial_state(s.pose);
-  const physics::Obstacle& pillar = s.physics.obstacles[0];
-  int contacts = 0;
-  double deepest = 0.0;
-  for (int k = 0; k < 50; ++k) {
-    stepper.step(state);
-    for (int surface : state.contact_surfaces) {
-      EXPECT_EQ(surface, 0) << "only the pillar can be touched";
-      ++contacts;
+  // Solved to the default contact tolerance, and to a tight one: how far a
+  // node may end inside the pillar shrinks with it (3.7 nm at the default
+  // 1e-3 here, 1e-4 of the body's radius).
+  for (const auto& [tolerance, depth] : {std::pair{1e-3, 1e-8}, std::pair{1e-9, 1e-9}}) {
+    SCOPED_TRACE("contact_tolerance " + std::to_string(tolerance));
+    s.physics.contact_tolerance = tolerance;
+    const physics::Model m = physics::Model::worm(s.physics);
+    physics::Stepper stepper(m);
+    physics::State state = m.initial_state(s.pose);
+    const physics::Obstacle& pillar = s.physics.obstacles[0];
+    int contacts = 0;
+    double deepest = 0.0;
+    for (int k = 0; k < 50; ++k) {
+      stepper.step(state);
+      for (int surface : state.contact_surfaces) {
+        EXPECT_EQ(surface, 0) << "only the pillar can be touched";
+        ++contacts;
+      }
+      for (int i = 0; i < m.node_count(); ++i)
+        deepest = std::min(deepest, physics::surface_distance(pillar, physics::node(state.x, i)).gap);
     }
-    for (int i = 0; i < m.node_count(); ++i)
-      deepest = std::min(deepest, physics::surface_distance(pillar, physics::node(state.x, i)).gap);
+    EXPECT_GT(contacts, 0);
+    EXPECT_GT(deepest, -depth);
   }
-  EXPECT_GT(contacts, 0);
-  EXPECT_GT(deepest, -1e-9);
 }
 
 }  // namespace
