@@ -1,8 +1,10 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo test sanitize fuzz fuzz-build bench stability tradeoffs gait clean
+.PHONY: all deps build demo install test sanitize fuzz fuzz-build bench stability tradeoffs gait clean
 
-DEMO_SCENE ?= scenes/seed-crawl.json
+# The main job: the motor circuit of real neurons on the RTL engine, in closed
+# loop with the body (about 7 s).
+DEMO_SCENE ?= scenes/crawl-neural.json
 DEMO_OUT   ?= build/demo
 
 all: build
@@ -17,6 +19,12 @@ build: deps
 demo: build
 	rm -rf $(DEMO_OUT)
 	build/bin/lockworm run $(DEMO_SCENE) --out $(DEMO_OUT)
+
+# The program, the scenes and the docs under PREFIX (bin/, share/lockworm/,
+# share/doc/lockworm/).
+PREFIX ?= /usr/local
+install: build
+	cmake --install build --prefix $(PREFIX)
 
 # The whole suite: the optimised build, then the unit tests again under
 # AddressSanitizer and UndefinedBehaviorSanitizer, then each parser's fuzzer

@@ -3,3 +3,12 @@ add_executable(lockworm main.cpp)
 target_link_libraries(lockworm PRIVATE lockworm_run lockworm_report lockworm_study CLI11::CLI11 lockworm_warnings)
 # lockworm --version prints the project version.
 target_compile_definitions(lockworm PRIVATE LOCKWORM_VERSION="${PROJECT_VERSION}")
+
+# make install (cmake --install build --prefix PREFIX): the program, the
+# shipped scenes and the documentation. The connectome tables stay where
+# LOCKWORM_CONNECTOME_DIR names them (read in place, never copied).
+include(GNUInstallDirs)
+install(TARGETS lockworm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lockworm/scenes)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -70,3 +70,9 @@ add_subdirectory(report)
 # Stability at the extremes: the matrix over dt, stiffness, damping,
 # friction, gain, resolution and the neural extremes (tests/stability).
 add_subdirectory(stability)
+
+# make install into a scratch prefix: the installed program runs a shipped
+# scene from its installed copy.
+add_test(NAME install COMMAND sh -c "rm -rf install-test && cmake --install ${CMAKE_BINARY_DIR} --prefix install-test >/dev/null && install-test/bin/lockworm --version && install-test/bin/lockworm check install-test/share/lockworm/scenes/seed-crawl.json && test -s install-test/share/doc/lockworm/README.md && rm -rf install-test"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(install PROPERTIES LABELS system)
