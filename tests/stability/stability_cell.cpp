@@ -59,7 +59,8 @@ CellResult run_cell(const Cell& cell) {
       r.all_finite = false;
       break;
     }
-    for (int i = 0; i < model.node_count(); ++i)
+    // Without a floor (a liquid) nothing can be penetrated.
+    for (int i = 0; p.floor && i < model.node_count(); ++i)
       r.max_penetration = std::max(r.max_penetration, p.floor_height - s.x[3 * i + 2]);
     if (!check) continue;
     const double e = physics::kinetic_energy(model, s.v) + physics::potential_energy(model, s.x, s.theta);

@@ -137,6 +137,30 @@ std::vector<Case> full_matrix() {
       c.cell.params.mu_across = across;
       cases.push_back(c);
     }
+    // The media a scene can choose (scene/media.cpp): a liquid of water's
+    // viscosity and one of the largest a scene allows (100 Pa s), no floor and
+    // no net weight, the drag from slender-body theory as the liquid medium
+    // computes it.
+    for (double viscosity : {1e-3, 100.0}) {
+      Case c{base(k, viscosity < 1.0 ? "liquid_water" : "liquid_100pa_s"),
+             implicit(k) ? Expect::completes : Expect::either};
+      c.cell.params.floor = false;
+      c.cell.params.gravity = physics::Vec3::Zero();
+      const auto drag =
+          physics::slender_body_drag(viscosity, c.cell.params.body.length, c.cell.params.body.radius);
+      c.cell.params.drag_tangential = drag.tangential;
+      c.cell.params.drag_normal = drag.normal;
+      cases.push_back(c);
+    }
+    // A contact solve held to one sweep, with solver.on_unconverged "error":
+    // the run stops at the first step whose contacts do not converge, naming
+    // it (the explicit step may diverge first).
+    {
+      Case c{base(k, "contact_one_sweep_error"), Expect::diverges};
+      c.cell.params.contact_iterations = 1;
+      c.cell.params.on_unconverged = physics::ModelParams::Unconverged::error;
+      cases.push_back(c);
+    }
     for (double gain : {0.0, 10.0}) {
       Case c{base(k, gain == 0.0 ? "gain0" : "gain10x"), implicit(k) ? Expect::completes : Expect::either};
       c.cell.driver.amplitude *= gain;
