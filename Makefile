@@ -1,6 +1,6 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo install test sanitize fuzz fuzz-build bench stability tradeoffs gait clean
+.PHONY: all deps build demo install soak test sanitize fuzz fuzz-build bench stability tradeoffs gait clean
 
 # The main job: the motor circuit of real neurons on the RTL engine, in closed
 # loop with the body (about 7 s).
@@ -58,6 +58,15 @@ bench: build
 # stability-full; `make test` runs only the fast part): about 10 minutes.
 stability: build
 	ctest --preset stability
+
+# One simulated hour of the full connectome on hls and ten minutes on rtl,
+# watched for flat memory, flat cost and bounded energy (scripts/soak.sh;
+# about 1.5 hours on one core).
+SOAK_HLS_S ?= 3600
+SOAK_RTL_S ?= 600
+SOAK_EVERY ?= 60
+soak: build
+	scripts/soak.sh build/bin/lockworm $(SOAK_HLS_S) $(SOAK_RTL_S) build/soak $(SOAK_EVERY)
 
 # The speed/accuracy study: rewrites docs/tradeoffs.csv, docs/tradeoffs.svg
 # and the measured section of docs/tradeoffs.md (about 15 minutes).

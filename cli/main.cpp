@@ -2,7 +2,7 @@
 //   lockworm run SCENE.json --out DIR [--quiet] [--backend rtl|hls|float]
 //                [--duration S] [--set key.path=value ...]
 //                [--trace FILE.fst [--trace-window T0:T1]]
-//                [--checkpoint-every T]
+//                [--checkpoint-every T] [--status-log FILE [--status-every S]]
 //   lockworm resume DIR.checkpoint [--out DIR] [--quiet] [--checkpoint-every T]
 //   lockworm check SCENE.json [--explain] [--duration S] [--set key.path=value ...]
 //   lockworm --version
@@ -13,6 +13,8 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
+#include <memory>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -74,6 +76,34 @@ class Progress {
   int last_ = -1;
 };
 
+// lockworm run --status-log FILE: a CSV row every --status-every simulated
+// seconds with the wall time, the memory in use and the body's energy, for
+// watching a long run (make soak). Not an output of the run: its wall times
+// differ from run to run.
+class StatusLog {
+ public:
+  explicit StatusLog(const std::string& file) : out_(file), start_(std::chrono::steady_clock::now()) {
+    if (!out_) throw std::runtime_error(file + ": cannot be written (--status-log)");
+    out_ << "sim_s,wall_s,rss_MiB,peak_rss_MiB,energy_J\n";
+  }
+  void operator()(double t, double energy) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    long pages = 0, resident = 0;
+    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+      std::fclose(f);
+    }
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    out_ << t << ',' << wall << ',' << static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1048576.0
+         << ',' << static_cast<double>(usage.ru_maxrss) / 1024.0 << ',' << energy << '\n' << std::flush;
+  }
+
+ private:
+  std::ofstream out_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 void print_result(const lockworm::run::RunSummary& s, const std::string& out_dir) {
   std::cout << "simulated " << s.sim_seconds << " s in " << s.wall_seconds << " s (real-time factor "
             << s.realtime_factor << "): distance " << 1e3 * s.gait.distance_m << " mm, speed "
@@ -132,6 +162,14 @@ int main(int argc, char** argv) {
   run->add_option("--checkpoint-every", checkpoint_every,
                   "Write the whole run state to DIR.checkpoint every T simulated seconds (resume with lockworm resume)")
       ->check(CLI::PositiveNumber);
+  std::string status_log;
+  double status_every = 60.0;
+  run->add_option("--status-log", status_log,
+                  "Append a CSV row (simulated s, wall s, memory in use, peak memory, body energy) to FILE every "
+                  "--status-every simulated seconds, for watching a long run (make soak)");
+  run->add_option("--status-every", status_every, "Simulated seconds between --status-log rows (default 60)")
+      ->check(CLI::PositiveNumber)
+      ->needs("--status-log");
   add_scene_changes(run);
 
   std::string checkpoint_file;
@@ -202,6 +240,12 @@ int main(int argc, char** argv) {
     const auto scene = lockworm::scene::load_scene(scene_file, scene_changes());
     Progress progress(scene.run.duration, !quiet);
     options.on_frame = [&](double t) { progress(t); };
+    std::unique_ptr<StatusLog> status;
+    if (!status_log.empty()) {
+      status = std::make_unique<StatusLog>(status_log);
+      options.on_status = [&](double t, double energy) { (*status)(t, energy); };
+      options.status_every = status_every;
+    }
     options.backend = backend;
     options.trace_fst = trace;
     if (!window.empty()) {

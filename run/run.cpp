@@ -15,6 +15,7 @@
 #include "scene/scene_model.hpp"
 #include "run/wcon.hpp"
 #include "analysis/responses.hpp"
+#include "physics/forces.hpp"
 #include "physics/integrator.hpp"
 #include "physics/model.hpp"
 #include "physics/sine_driver.hpp"
@@ -186,6 +187,11 @@ class SceneRun {
     if (done % scene_.run.trajectory_every == 0 || tick_ == ticks_) {
       record_frame();
       if (options_.on_frame) options_.on_frame(state_.time);
+    }
+    if (options_.on_status && (state_.time >= next_status_ || tick_ == ticks_)) {
+      options_.on_status(state_.time, physics::kinetic_energy(model_, state_.v) +
+                                          physics::potential_energy(model_, state_.x, state_.theta));
+      while (next_status_ <= state_.time) next_status_ += options_.status_every;
     }
   }
 
@@ -441,6 +447,7 @@ class SceneRun {
   std::vector<double> row_;  // one row of values, reused
   RunSummary summary_;  // the running maxima and sums; the rest is filled in by finish()
   bool warned_deadline_ = false;
+  double next_status_ = 0.0;  // simulated time of the next on_status call
   double linear_iterations_ = 0.0;
   std::vector<char> active_;  // each stimulus on at the last sample
 };

@@ -40,6 +40,11 @@ struct RunSummary {
 struct RunOptions {
   // Called every recorded frame with the simulated time (progress display).
   std::function<void(double)> on_frame;
+  // Called every status_every simulated seconds (and at the end) with the
+  // simulated time and the body's total energy (kinetic, springs, muscles,
+  // FEM, gravity; J): what a soak watches (lockworm run --status-log).
+  std::function<void(double time, double energy_J)> on_status;
+  double status_every = 60.0;
   std::string backend;        // overrides driver.backend when not empty
   std::string trace_fst;      // rtl backend: FST waveform of the engine
   double trace_from = 0.0;    // simulated-time window of the waveform (s)

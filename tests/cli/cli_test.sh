@@ -190,6 +190,13 @@ check "the summary counts the unconverged steps and the worst residual" \
 check "solver.on_unconverged=error stops the run naming the step" \
   "[ \$? -eq 1 ] && grep -qE 'step [0-9]+.*the contact solve did not converge in 1 sweeps' '$work/stderr' && [ ! -e '$work/nc-err' ]"
 
+# --status-log: a row every --status-every simulated seconds and at the end,
+# outside the output folder (whose bytes stay those of a run without it).
+"$bin" run "$data/short-crawl.json" --out "$work/st" -q --status-log "$work/status.csv" --status-every 0.01
+check "--status-log writes its header and a row per interval" \
+  "[ \$? -eq 0 ] && head -1 '$work/status.csv' | grep -qx 'sim_s,wall_s,rss_MiB,peak_rss_MiB,energy_J' && [ \$(wc -l < '$work/status.csv') -eq 7 ]"
+check "--status-log leaves the outputs as they are" "diff -r '$work/st' '$work/good' >/dev/null"
+
 # Seeded noise: the same seed gives the same bytes, another seed other ones.
 "$bin" run "$data/neural-noise.json" --out "$work/noise1" -q
 "$bin" run "$data/neural-noise.json" --out "$work/noise1b" -q
