@@ -48,7 +48,7 @@ struct PublishedSet {
   std::vector<Published> frequency, wavelength, speed;
 };
 
-// /work/shared/research/neuromechanics.md. Fang-Yen et al. 2010 (PNAS):
+// ../shared/research/neuromechanics.md (beside the repository). Fang-Yen et al. 2010 (PNAS):
 // swimming about 1.7-2 Hz and 1.5 body lengths, crawling on agar about
 // 0.3-0.5 Hz and 0.65. Boyle, Berri & Cohen 2012, a run of their code
 // (openworm/CelegansNeuromechanicalGaitModulation) as shipped: water 2.22 Hz,
