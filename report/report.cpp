@@ -267,20 +267,26 @@ class PageData {
     return token(streams_.size() - 1);
   }
 
-  // The data as the page's JSON, the placeholders filled in.
+  // The data as the page's JSON, the placeholders filled in (in the order
+  // the text has them, which is the JSON's key order, not the order they
+  // were made in).
   void write(std::ostream& out, const std::string& text) const {
-    std::size_t from = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> places;  // (offset in text, stream)
     for (std::size_t i = 0; i < streams_.size(); ++i) {
-      const std::string quoted = "\"" + token(i) + "\"";
-      const std::size_t at = text.find(quoted, from);
+      const std::size_t at = text.find("\"" + token(i) + "\"");
       if (at == std::string::npos) throw std::logic_error("report: placeholder " + token(i) + " missing");
+      places.emplace_back(at, i);
+    }
+    std::sort(places.begin(), places.end());
+    std::size_t from = 0;
+    for (const auto& [at, i] : places) {
       out.write(text.data() + from, static_cast<std::streamsize>(at - from));
       out << '"';
       Base64Writer w(out);
       streams_[i](w);
       w.finish();
       out << '"';
-      from = at + quoted.size();
+      from = at + token(i).size() + 2;
     }
     out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
   }
