@@ -84,14 +84,16 @@ class Progress {
 };
 
 // lockworm run --status-log FILE: a CSV row every --status-every simulated
-// seconds with the wall time, the memory in use and the body's energy, for
-// watching a long run (make soak). Not an output of the run: its wall times
-// differ from run to run.
+// seconds with the wall time, the process's CPU time, the memory in use and
+// the body's energy, for watching a long run (make soak). The CPU time is what
+// a soak judges cost by: unlike the wall time it does not grow when another
+// program shares the cores. Not an output of the run: its times differ from
+// run to run.
 class StatusLog {
  public:
   explicit StatusLog(const std::string& file) : out_(file), start_(std::chrono::steady_clock::now()) {
     if (!out_) throw std::runtime_error(file + ": cannot be written (--status-log)");
-    out_ << "sim_s,wall_s,rss_MiB,peak_rss_MiB,energy_J\n";
+    out_ << "sim_s,wall_s,cpu_s,rss_MiB,peak_rss_MiB,energy_J\n";
   }
   void operator()(double t, double energy) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -102,7 +104,9 @@ class StatusLog {
     }
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
-    out_ << t << ',' << wall << ',' << static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1048576.0
+    const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+    out_ << t << ',' << wall << ',' << cpu << ',' << static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1048576.0
          << ',' << static_cast<double>(usage.ru_maxrss) / 1024.0 << ',' << energy << '\n' << std::flush;
   }
 

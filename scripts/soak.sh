@@ -3,7 +3,9 @@
 # on hls and on rtl, watched every minute by lockworm run --status-log, and
 # judged on three things: memory in use stays flat (the last row within 10 %
 # of the first after one minute), the cost per simulated second stays flat
-# (the last quarter of the rows within 25 % of the first quarter), and the
+# (the last quarter of the rows within 25 % of the first quarter, in CPU
+# seconds of the process, so that a build beside it cannot fake a trend; the
+# wall time is printed too), and the
 # body's energy stays finite and bounded (at most 10x its first value after a
 # minute). Usage: scripts/soak.sh LOCKWORM HLS_SECONDS RTL_SECONDS WORK_DIR [EVERY_S]
 # (EVERY_S, 60 by default, is the status interval; the first interval, which
@@ -39,7 +41,7 @@ name = sys.argv[2]
 rows = rows[1:]
 if len(rows) < 3:
     print(f"{name}: {len(rows)} status rows after the first; a soak needs at least 3 intervals"); sys.exit(1)
-cost = [(b["wall_s"] - a["wall_s"]) / (b["sim_s"] - a["sim_s"]) for a, b in zip(rows, rows[1:])]
+cost = [(b["cpu_s"] - a["cpu_s"]) / (b["sim_s"] - a["sim_s"]) for a, b in zip(rows, rows[1:])]
 q = max(1, len(cost) // 4)
 first, last = sum(cost[:q]) / q, sum(cost[-q:]) / q
 rss0, rss1 = rows[0]["rss_MiB"], rows[-1]["rss_MiB"]
@@ -47,7 +49,8 @@ energy = [r["energy_J"] for r in rows]
 bounded = all(math.isfinite(e) for e in energy) and max(energy) <= 10 * max(energy[0], 1e-30)
 ok = last <= 1.25 * first and rss1 <= 1.10 * rss0 and bounded
 print(f"{name}: {rows[-1]['sim_s']:.0f} s simulated in {rows[-1]['wall_s']:.0f} s wall; "
-      f"cost per simulated second {first:.3f} -> {last:.3f} ({100 * (last / first - 1):+.1f} %); "
+      f"({rows[-1]['cpu_s']:.0f} s CPU); CPU cost per simulated second {first:.3f} -> {last:.3f} s "
+      f"({100 * (last / first - 1):+.1f} %); "
       f"memory in use {rss0:.1f} -> {rss1:.1f} MiB (peak {rows[-1]['peak_rss_MiB']:.1f}); "
       f"energy {min(energy):.3g}..{max(energy):.3g} J; {'ok' if ok else 'FAIL'}")
 sys.exit(0 if ok else 1)

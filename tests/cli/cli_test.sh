@@ -219,7 +219,7 @@ check "solver.on_unconverged=error stops the run naming the step" \
 # outside the output folder (whose bytes stay those of a run without it).
 "$bin" run "$data/short-crawl.json" --out "$work/st" -q --status-log "$work/status.csv" --status-every 0.01
 check "--status-log writes its header and a row per interval" \
-  "[ \$? -eq 0 ] && head -1 '$work/status.csv' | grep -qx 'sim_s,wall_s,rss_MiB,peak_rss_MiB,energy_J' && [ \$(wc -l < '$work/status.csv') -eq 7 ]"
+  "[ \$? -eq 0 ] && head -1 '$work/status.csv' | grep -qx 'sim_s,wall_s,cpu_s,rss_MiB,peak_rss_MiB,energy_J' && [ \$(wc -l < '$work/status.csv') -eq 7 ]"
 check "--status-log leaves the outputs as they are" "diff -r '$work/st' '$work/good' >/dev/null"
 
 # Seeded noise: the same seed gives the same bytes, another seed other ones.
