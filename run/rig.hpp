@@ -25,6 +25,10 @@ struct RigOptions {
   std::string backend;                  // rtl | hls | float; empty: the scene's driver.backend
   std::optional<hls::Formats> formats;  // engine word widths; unset: the scene's driver.engine_formats
   engine::RtlOptions rtl;               // the rtl backend's waveform
+  // The circuit to run instead of the one the scene builds: a resumed run's,
+  // kept in its checkpoint, so that it goes on with the network it started
+  // with even when the network file or the connectome tables have changed.
+  std::optional<neural::Circuit> circuit;
 };
 
 struct NeuralRig {

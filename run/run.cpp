@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <system_error>
 
 #include "engine/factory.hpp"
@@ -14,6 +15,7 @@
 #include "bridge/closed_loop.hpp"
 #include "scene/scene_model.hpp"
 #include "run/wcon.hpp"
+#include "scene/network_file.hpp"
 #include "analysis/responses.hpp"
 #include "physics/forces.hpp"
 #include "physics/integrator.hpp"
@@ -59,7 +61,8 @@ std::vector<std::string> midline_columns(std::size_t points) {
 
 // The neural side of a run (run/rig.hpp), after the checks only a run makes.
 std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& options, const physics::Model& model,
-                                    physics::State& state, physics::Stepper& stepper, const std::string& backend) {
+                                    physics::State& state, physics::Stepper& stepper, const std::string& backend,
+                                    std::optional<neural::Circuit> circuit) {
   const NeuralDriver& nd = scene.neural;
   if (nd.fault_hang_at_step > 0 && backend == "float")
     throw SceneError(scene.source + ": driver.fault_hang_at_step: needs the rtl or hls backend (float has no engine)");
@@ -69,6 +72,7 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
   ro.backend = backend;
   ro.rtl.trace_fst = options.trace_fst;
   ro.rtl.tracing = false;  // configuration is not part of the window
+  ro.circuit = std::move(circuit);
   return make_neural_rig(scene, model, state, stepper, ro);
 }
 
@@ -80,7 +84,9 @@ std::unique_ptr<NeuralRig> make_rig(const Scene& scene, const RunOptions& option
 // checkpoint keeps where each of them stands.
 class SceneRun {
  public:
-  SceneRun(const Scene& scene, const std::string& backend, const RunOptions& options)
+  // `circuit`, when given, replaces the one the scene would build (resume).
+  SceneRun(const Scene& scene, const std::string& backend, const RunOptions& options,
+           std::optional<neural::Circuit> circuit = std::nullopt)
       : scene_(scene),
         options_(options),
         backend_(backend),
@@ -89,7 +95,7 @@ class SceneRun {
         stepper_(model_),
         heading_(std::cos(scene.pose.heading), std::sin(scene.pose.heading)) {
     const NeuralDriver& nd = scene.neural;
-    if (nd.enabled) rig_ = make_rig(scene, options, model_, state_, stepper_, backend);
+    if (nd.enabled) rig_ = make_rig(scene, options, model_, state_, stepper_, backend, std::move(circuit));
     per_tick_ = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
     ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
     summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
@@ -228,6 +234,12 @@ class SceneRun {
         fs::absolute(dir_).lexically_normal().lexically_proximate(fs::absolute(file).parent_path().lexically_normal());
     j["outputs"] = {{"folder", folder.generic_string()}, {"tables", tables}};
     if (rig_) {
+      // The circuit itself, as a network file: a resume must not depend on
+      // the network file, the NeuroML2 file or the tables still being there
+      // and unchanged (docs/scene.md, "Checkpoint and resume").
+      std::ostringstream network;
+      scene::write_network(rig_->circuit, "the circuit of a checkpointed run", network);
+      j["network"] = network.str();
       j["loop"] = to_json(rig_->loop->snapshot());
       j["engine"] = to_json(rig_->backend->snapshot());
     }
@@ -546,15 +558,19 @@ RunSummary resume_run(const fs::path& checkpoint_file, const fs::path& out_dir, 
   check_output_dir(out_dir);
   Scene scene;
   RunOptions run_options = options;
+  std::optional<neural::Circuit> circuit;
   try {
     scene = scene::parse_scene(j.at("scene"), j.at("scene_source").get<std::string>());
+    // Checkpoints from before the circuit was kept build it from the scene.
+    if (j.contains("network"))
+      circuit = scene::parse_network(j.at("network").get<std::string>(), checkpoint_file.string() + ": network");
     if (scene.neural.enabled) run_options.backend = j.at("backend").get<std::string>();
     if (run_options.checkpoint_every == 0.0) run_options.checkpoint_every = j.value("checkpoint_every_s", 0.0);
   } catch (const nlohmann::json::exception& e) {
     throw CheckpointError(checkpoint_file.string() + ": damaged checkpoint: " + e.what());
   }
   const std::string backend = run_backend(scene, run_options);
-  SceneRun run(scene, backend, run_options);
+  SceneRun run(scene, backend, run_options, std::move(circuit));
   try {
     run.restore(j, checkpoint_file);
   } catch (const nlohmann::json::exception& e) {

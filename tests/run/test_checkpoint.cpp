@@ -8,8 +8,10 @@
 #include <fstream>
 #include <iterator>
 
+#include "neural/circuits.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run.hpp"
+#include "scene/network_file.hpp"
 #include "scene/scene.hpp"
 
 namespace lockworm::run {
@@ -73,6 +75,22 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(files, std::distance(fs::directory_iterator(b), fs::directory_iterator()));
 }
 
+// Runs `scene` into `out` with a checkpoint every 0.04 s and kills it at the
+// second one, leaving the checkpoint and its staging folder.
+void stop_at_second_checkpoint(const Scene& scene, const fs::path& out) {
+  RunOptions options;
+  options.checkpoint_every = 0.04;
+  int written = 0;
+  options.on_checkpoint = [&](const fs::path& file) {
+    EXPECT_EQ(file, checkpoint_path(out));
+    EXPECT_FALSE(fs::exists(file.string() + ".partial"));
+    if (++written == 2) throw Stop{};
+  };
+  EXPECT_THROW(run_scene(scene, out, options), Stop);
+  EXPECT_FALSE(fs::exists(out)) << "a stopped run must leave no output folder";
+  ASSERT_TRUE(fs::exists(checkpoint_path(out)));
+}
+
 // Runs `scene` once straight through and once stopped at its second
 // checkpoint and resumed, and compares every output.
 void check_resume(const Scene& scene, const std::string& name) {
@@ -80,17 +98,7 @@ void check_resume(const Scene& scene, const std::string& name) {
   const fs::path stopped = temp(name + "-stopped");
   run_scene(scene, straight);
 
-  RunOptions options;
-  options.checkpoint_every = 0.04;
-  int written = 0;
-  options.on_checkpoint = [&](const fs::path& file) {
-    EXPECT_EQ(file, checkpoint_path(stopped));
-    EXPECT_FALSE(fs::exists(file.string() + ".partial"));
-    if (++written == 2) throw Stop{};
-  };
-  EXPECT_THROW(run_scene(scene, stopped, options), Stop);
-  EXPECT_FALSE(fs::exists(stopped)) << "a stopped run must leave no output folder";
-  ASSERT_TRUE(fs::exists(checkpoint_path(stopped)));
+  stop_at_second_checkpoint(scene, stopped);
 
   RunOptions resume;
   resume_run(checkpoint_path(stopped), stopped, resume);
@@ -123,19 +131,64 @@ TEST(Checkpoint, ResumedRunBetweenWallsIsByteIdentical) {
                                   "walls.json");
   // The stop at the second checkpoint must hold wall contacts.
   const fs::path probe = temp("walls-probe");
-  RunOptions options;
-  options.checkpoint_every = 0.04;
-  int written = 0;
-  options.on_checkpoint = [&](const fs::path&) {
-    if (++written == 2) throw Stop{};
-  };
-  EXPECT_THROW(run_scene(scene, probe, options), Stop);
+  stop_at_second_checkpoint(scene, probe);
   const nlohmann::json saved = nlohmann::json::from_cbor(bytes(checkpoint_path(probe)));
   const auto surfaces = saved["state"]["contact_surfaces"].get<std::vector<int>>();
   EXPECT_TRUE(std::any_of(surfaces.begin(), surfaces.end(), [](int s) { return s >= 0; }))
       << "no wall contact at the checkpoint: the test would not test the surfaces";
   fs::remove(checkpoint_path(probe));
   check_resume(scene, "walls");
+}
+
+// The checkpoint keeps the circuit itself: a network file changed or gone
+// after the checkpoint does not change the resumed run. The file holds the
+// motor circuit, and is replaced by the circuit without its A-type neurons
+// (a different engine image) before the resume.
+TEST(Checkpoint, ResumeRunsTheCheckpointedNetworkNotTheFileAsItIsNow) {
+  const fs::path network = fs::path(::testing::TempDir()) / "lockworm-checkpoint-network.json";
+  const auto write = [&](const neural::Circuit& c) {
+    std::ofstream out(network);
+    write_network(c, "checkpoint test", out);
+  };
+  write(neural::motor_circuit());
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "worm": {"rings": 13, "lying_on": "left"},
+    "driver": {"type": "neural", "backend": "hls"},
+    "stimuli": [{"type": "touch", "time_s": 0.05, "duration_s": 0.1, "position": 0.05, "force_uN": 2.0}],
+    "run": {"duration_s": 0.2, "trajectory_every": 5}})");
+  j["driver"]["network"] = network.string();
+  const Scene scene = parse_scene(j, "network.json");
+  const fs::path straight = temp("network-straight");
+  const fs::path stopped = temp("network-stopped");
+  run_scene(scene, straight);
+  stop_at_second_checkpoint(scene, stopped);
+
+  neural::Circuit other = neural::motor_circuit();
+  neural::ablate(other, {"DA", "VA"});
+  write(other);
+  resume_run(checkpoint_path(stopped), stopped, RunOptions{});
+  expect_same_outputs(straight, stopped);
+  // The changed file is what a new run reads: its outputs differ.
+  const fs::path fresh = temp("network-fresh");
+  run_scene(parse_scene(j, "network.json"), fresh);
+  EXPECT_NE(bytes(straight / "neurons.csv"), bytes(fresh / "neurons.csv"));
+  for (const fs::path& p : {straight, stopped, fresh}) fs::remove_all(p);
+  fs::remove(network);
+}
+
+// The connectome's circuit goes through the checkpoint as a network file
+// too (its senses, commands and proprioceptors in the file's order).
+TEST(Checkpoint, ResumedConnectomeRunIsByteIdentical) {
+  if (!fs::exists(fs::path(LOCKWORM_CONNECTOME_DIR) / "neurons.csv"))
+    GTEST_SKIP() << "connectome tables not found in " << LOCKWORM_CONNECTOME_DIR << " (set LOCKWORM_CONNECTOME_DIR)";
+  const Scene scene = parse_scene(nlohmann::json::parse(R"({
+    "worm": {"rings": 13, "lying_on": "left"},
+    "driver": {"type": "neural", "circuit": "connectome", "backend": "hls"},
+    "stimuli": [{"type": "touch", "time_s": 0.05, "duration_s": 0.1, "position": 0.05, "force_uN": 2.0},
+                {"type": "chemical", "at_mm": [1.0, 0.5], "sigma_mm": 0.5}],
+    "run": {"duration_s": 0.2, "trajectory_every": 5}})"),
+                                  "connectome.json");
+  check_resume(scene, "connectome");
 }
 
 // Checkpointing itself must not change the run; its outputs are staged as
