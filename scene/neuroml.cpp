@@ -5,8 +5,11 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <pugixml.hpp>
 
@@ -55,6 +58,16 @@ struct Importer {
   std::map<std::string, std::set<std::string>> unmapped;  // what -> names
   std::map<std::string, std::vector<int>> populations;      // id -> neuron indices
   std::set<std::string> muscle_populations;
+  // A conductance-based <cell> as read, its channels resolved once every
+  // component (includes too) is known: which ionChannels are passive.
+  struct CellDefinition {
+    double area_um2 = 0.0;
+    double capacitance_pF = 0.0;
+    std::vector<std::tuple<std::string, double, double>> densities;  // ionChannel, nS per um2, erev mV
+    std::optional<double> initial_mV;
+  };
+  std::map<std::string, CellDefinition> conductance_cells;
+  std::set<std::string> passive_channels;
 
   [[noreturn]] void fail(const pugi::xml_node& node, const std::string& what) const {
     const std::string id = printable(node.attribute("id").value());
@@ -86,6 +99,12 @@ struct Importer {
     return quantity(n, a, {{"F", 1e12}, {"uF", 1e6}, {"nF", 1e3}, {"pF", 1.0}});
   }
   double time(const pugi::xml_node& n, const char* a) const { return quantity(n, a, {{"s", 1.0}, {"ms", 1e-3}}); }
+  double rate(const pugi::xml_node& n, const char* a) const {  // per second
+    return quantity(n, a, {{"per_s", 1.0}, {"per_ms", 1e3}, {"Hz", 1.0}});
+  }
+  double per_voltage(const pugi::xml_node& n, const char* a) const {  // per mV
+    return quantity(n, a, {{"per_V", 1e-3}, {"per_mV", 1.0}});
+  }
   double weight(const pugi::xml_node& n) const {
     const pugi::xml_attribute w = n.attribute("weight");
     if (!w) return 1.0;
@@ -135,6 +154,33 @@ struct Importer {
         synapses[id] = s;
         if (!graded) unmapped["event synapses' time course (mapped as graded synapses of gbase)"].insert(id);
         else if (e.attribute("k")) unmapped["graded synapses' rate k (the engine's transmission is instantaneous)"].insert(id);
+      } else if (kind == "gradedSynapse2") {
+        // c302's graded synapse after Kunert et al. 2017 (its parameter set
+        // C2): i = g s (erev - v), ds/dt = ar phi (1 - s) - ad s, with
+        // phi = 1 / (1 + exp(beta (vth - v_pre))). Its steady state is exactly
+        // a scaled logistic of v_pre, s = smax / (1 + exp(beta (vth' - v_pre)))
+        // with smax = ar / (ar + ad) and vth' = vth + ln(ad / (ar + ad)) / beta,
+        // which is the engine's instantaneous graded synapse: conductance
+        // g smax, sigmoid half vth', slope 1 / beta. Only the time course
+        // (the rate ar phi + ad) is lost, and reported.
+        const double ar = rate(e, "ar"), ad = rate(e, "ad"), beta = per_voltage(e, "beta");
+        if (!(ar > 0.0) || !(ad > 0.0) || !(beta > 0.0)) fail(e, "ar, ad and beta must be > 0");
+        SynapseKind s;
+        s.conductance_nS = conductance(e, "conductance") * ar / (ar + ad);
+        s.erev_mV = voltage(e, "erev");
+        s.graded = true;
+        s.vth_mV = voltage(e, "vth") + std::log(ad / (ar + ad)) / beta;
+        s.delta_mV = 1.0 / beta;
+        synapses[id] = s;
+        unmapped["gradedSynapse2 time course ar, ad (transmitted at its steady state, conductance x ar / (ar + ad))"]
+            .insert(id);
+      } else if (kind == "cell") {
+        conductance_cells[id] = read_cell(e);
+      } else if (kind == "ionChannelPassive" || (kind == "ionChannel" && std::string(e.attribute("type").value()) ==
+                                                                           "ionChannelPassive")) {
+        passive_channels.insert(id);
+      } else if (kind == "ionChannel" || kind == "ionChannelHH") {
+        // Resolved per cell (the active ones are reported with their cell).
       } else if (kind == "gapJunction") {
         SynapseKind s;
         s.type = SynapseKind::gap;
@@ -147,6 +193,82 @@ struct Importer {
       } else if (kind != "network" && kind != "notes" && !id.empty()) {
         unmapped["elements of other types (cells without a mapping get the default neuron)"].insert(kind + " " + id);
       }
+    }
+  }
+
+  // A <cell>'s passive membrane: its surface from the morphology (a segment
+  // whose ends coincide is a sphere of its diameter, NeuroML2's convention
+  // for a soma; any other is the frustum's side; a segment without
+  // <proximal> starts at its parent's <distal>), its specific capacitance
+  // and its channel densities, all per area.
+  CellDefinition read_cell(const pugi::xml_node& cell) const {
+    CellDefinition d;
+    std::map<std::string, pugi::xml_node> distal;  // segment id -> its distal point
+    const pugi::xml_node morphology = cell.child("morphology");
+    for (const pugi::xml_node& seg : morphology.children("segment")) {
+      const pugi::xml_node b = seg.child("distal");
+      pugi::xml_node a = seg.child("proximal");
+      if (!b) fail(seg, "a segment needs <distal>");
+      if (!a) {
+        const auto it = distal.find(seg.child("parent").attribute("segment").value());
+        if (it == distal.end()) fail(seg, "no <proximal> and no earlier parent segment to start from");
+        a = it->second;
+      }
+      distal[seg.attribute("id").value()] = b;
+      const auto number = [&](const pugi::xml_node& point, const char* attribute) {
+        const pugi::xml_attribute v = point.attribute(attribute);
+        char* end = nullptr;
+        const double x = std::strtod(v.value(), &end);
+        if (!v || end == v.value() || *end != '\0' || !std::isfinite(x))
+          fail(seg, std::string("<") + point.name() + "> " + attribute + "=\"" + printable(v.value()) +
+                        "\" is not a number (um)");
+        return x;
+      };
+      const double ra = number(a, "diameter") / 2, rb = number(b, "diameter") / 2;
+      const double length = std::hypot(number(b, "x") - number(a, "x"), number(b, "y") - number(a, "y"),
+                                        number(b, "z") - number(a, "z"));
+      if (ra < 0.0 || rb < 0.0) fail(seg, "a diameter must be >= 0");
+      d.area_um2 += length == 0.0 && ra == rb ? 4.0 * std::numbers::pi * ra * ra
+                                              : std::numbers::pi * (ra + rb) * std::hypot(ra - rb, length);
+    }
+    if (!(d.area_um2 > 0.0)) fail(cell, "no membrane area: a cell needs a <morphology> with segments of diameter > 0");
+    const pugi::xml_node membrane = cell.child("biophysicalProperties").child("membraneProperties");
+    const pugi::xml_node cm = membrane.child("specificCapacitance");
+    if (!cm) fail(cell, "no <specificCapacitance> in its membraneProperties");
+    d.capacitance_pF = d.area_um2 * quantity(cm, "value", {{"uF_per_cm2", 0.01}, {"F_per_m2", 1.0}});
+    for (const pugi::xml_node& ch : membrane.children("channelDensity"))
+      d.densities.emplace_back(ch.attribute("ionChannel").value(),
+                               quantity(ch, "condDensity", {{"mS_per_cm2", 0.01}, {"S_per_m2", 1e-3}, {"S_per_cm2", 10.0}}),
+                               voltage(ch, "erev"));
+    if (const pugi::xml_node v0 = membrane.child("initMembPotential")) d.initial_mV = voltage(v0, "value");
+    return d;
+  }
+
+  // Each conductance-based cell becomes a graded neuron of its capacitance,
+  // with the passive channels as its leak (their reversal, conductance-
+  // weighted, as its rest); the voltage-gated channels are reported.
+  void settle_cells() {
+    for (const auto& [id, d] : conductance_cells) {
+      neural::Neuron n;
+      n.capacitance_pF = d.capacitance_pF;
+      double g = 0.0, g_erev = 0.0;
+      for (const auto& [channel, density, erev] : d.densities) {
+        if (passive_channels.count(channel)) {
+          g += density * d.area_um2;
+          g_erev += density * d.area_um2 * erev;
+        } else {
+          unmapped["voltage-gated channels of conductance-based cells (the engine's neurons are passive)"].insert(
+              id + ":" + channel);
+        }
+      }
+      if (g > 0.0) {
+        n.leak_nS = g;
+        n.rest_mV = g_erev / g;
+      } else {
+        unmapped["conductance-based cells without a passive channel (the default leak and rest are used)"].insert(id);
+      }
+      if (d.initial_mV) n.initial_mV = *d.initial_mV;
+      cells[id] = n;
     }
   }
 
@@ -215,7 +337,7 @@ struct Importer {
   const SynapseKind& synapse(const pugi::xml_node& c, const std::string& id) const {
     const auto it = synapses.find(id);
     if (it == synapses.end())
-      fail(c, "synapse '" + id + "' is not defined (allowed: a gradedSynapse, gapJunction, silentSynapse or event synapse of the document)");
+      fail(c, "synapse '" + id + "' is not defined (allowed: a gradedSynapse, c302's gradedSynapse2, gapJunction, silentSynapse or event synapse of the document)");
     return it->second;
   }
 
@@ -323,6 +445,7 @@ NeuromlImport import_neuroml_text(const std::string& document, const std::string
   Importer im;
   im.source = source;
   im.read_components(root, fs::path(source).parent_path(), 0);
+  im.settle_cells();
   std::vector<pugi::xml_node> networks;
   for (const pugi::xml_node& n : root.children("network")) networks.push_back(n);
   if (networks.size() != 1)

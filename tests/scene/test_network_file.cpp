@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -208,6 +209,72 @@ TEST(NeuromlImport, BadDocumentsNameTheElementAndWhatIsAllowed) {
     const std::string got = neuroml_refusal(c.document);
     EXPECT_NE(got.find(c.message), std::string::npos) << "document: " << c.document << "\nmessage: " << got;
   }
+}
+
+// c302's gradedSynapse2 (its parameter set C2, after Kunert et al. 2017):
+// the engine transmits its steady state. The reference is the synapse's own
+// kinetics, ds/dt = ar phi (1 - s) - ad s, integrated to rest at several
+// presynaptic potentials: g s must equal what the engine's graded synapse
+// of the mapped conductance, half and slope gives there.
+TEST(NeuromlImport, C302GradedSynapse2IsItsSteadyState) {
+  const auto document = [](const std::string& beta) {
+    return R"(<neuroml id="k">
+    <silentSynapse id="silent"/>
+    <gradedSynapse2 id="exc" conductance="20 nS" ar="0.08 per_s" ad="18 per_s" beta=")" + beta +
+           R"(" vth="-10 mV" erev="10 mV"/>
+    <network id="n">
+      <population id="DB1" component="GenericNeuronCell"><instance id="0"/></population>
+      <population id="DB2" component="GenericNeuronCell"><instance id="0"/></population>
+      <continuousProjection id="p"><continuousConnectionInstanceW id="0" preCell="../DB1/0/GenericNeuronCell"
+        postCell="../DB2/0/GenericNeuronCell" preComponent="silent" postComponent="exc" weight="2"/></continuousProjection>
+    </network></neuroml>)";
+  };
+  const NeuromlImport im = import_neuroml_text(document("0.21 per_mV"), "c2.nml");
+  const neural::Network& net = im.circuit.network;
+  ASSERT_EQ(net.chemical.size(), 1u);
+  EXPECT_EQ(net.chemical[0].cls, neural::SynapseClass::excitatory);
+  EXPECT_DOUBLE_EQ(net.excitatory_reversal_mV, 10.0);
+  const double ar = 0.08, ad = 18.0, beta = 0.21, vth = -10.0, g = 20.0 * 2;
+  for (const double v_pre : {-60.0, -20.0, -10.0, -5.0, 10.0, 40.0}) {
+    const double phi = 1.0 / (1.0 + std::exp(beta * (vth - v_pre)));
+    double s = 0.0;
+    const double dt = 1e-4;  // s; the slowest rate is ad = 18 /s
+    for (int k = 0; k < 20000; ++k) s += dt * (ar * phi * (1.0 - s) - ad * s);
+    const double engine = net.chemical[0].conductance_nS /
+                          (1.0 + std::exp(-(v_pre - net.sigmoid_half_mV) / net.sigmoid_slope_mV));
+    EXPECT_NEAR(engine, g * s, 1e-9 * g) << "at V_pre = " << v_pre << " mV";
+  }
+  std::string report;
+  for (const std::string& line : im.unmapped) report += line + "\n";
+  EXPECT_NE(report.find("gradedSynapse2 time course"), std::string::npos) << report;
+  EXPECT_NE(neuroml_refusal(document("0 per_mV")).find("<gradedSynapse2 id=\"exc\">: ar, ad and beta must be > 0"),
+            std::string::npos);
+  EXPECT_NE(neuroml_refusal(document("0.2 per_furlong")).find("allowed units: per_V, per_mV"), std::string::npos);
+}
+
+// c302's conductance-based levels (C, C1, C2) define their cells as
+// <cell>s: the engine keeps the passive membrane.
+// tests/scene/neuroml/conductance-cell.nml; its surface by hand: a soma
+// sphere of diameter 5 um (pi d^2) and a dendrite that starts at the soma's
+// distal point (diameter 5) and tapers to 1 um over 10 um (a frustum's side,
+// pi (r1 + r2) sqrt((r1 - r2)^2 + L^2)).
+TEST(NeuromlImport, ConductanceBasedCellKeepsItsPassiveMembrane) {
+  const NeuromlImport im = import_neuroml(LOCKWORM_TEST_DATA "/neuroml/conductance-cell.nml");
+  ASSERT_EQ(im.circuit.network.neurons.size(), 1u);
+  const neural::Neuron& n = im.circuit.network.neurons[0];
+  const double area_um2 = std::numbers::pi * 5.0 * 5.0 + std::numbers::pi * (2.5 + 0.5) * std::sqrt(2.0 * 2.0 + 10.0 * 10.0);
+  // 1 uF/cm2 = 0.01 pF/um2; 0.005 mS/cm2 = 5e-5 nS/um2.
+  EXPECT_NEAR(n.capacitance_pF, 0.01 * area_um2, 1e-12);
+  EXPECT_NEAR(n.leak_nS, 5e-5 * area_um2, 1e-15);
+  EXPECT_DOUBLE_EQ(n.rest_mV, -50.0) << "the passive channel's erev";
+  EXPECT_DOUBLE_EQ(n.initial_mV, -45.0);
+  std::string report;
+  for (const std::string& line : im.unmapped) report += line + "\n";
+  EXPECT_NE(report.find("Generic:k_slow"), std::string::npos) << "the active channel is reported:\n" << report;
+  EXPECT_EQ(report.find("cell types without a mapping"), std::string::npos) << report;
+  EXPECT_NE(neuroml_refusal(R"(<neuroml><cell id="x"><morphology id="m"/></cell><network id="n"/></neuroml>)")
+                .find("<cell id=\"x\">: no membrane area"),
+            std::string::npos);
 }
 
 }  // namespace
