@@ -11,8 +11,9 @@ target_include_directories(lockworm_stability_cell PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lockworm_stability_cell PUBLIC lockworm_physics PRIVATE lockworm_warnings)
 
 add_executable(test_stability test_stability.cpp test_neural_stability.cpp)
-target_link_libraries(test_stability PRIVATE lockworm_stability_cell lockworm_bridge GTest::gtest_main
+target_link_libraries(test_stability PRIVATE lockworm_stability_cell lockworm_bridge lockworm_run GTest::gtest_main
                       lockworm_warnings)
+target_compile_definitions(test_stability PRIVATE LOCKWORM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/scene")
 gtest_discover_tests(test_stability TEST_FILTER "*Fast*" PROPERTIES LABELS "stability-fast;system"
                      DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_stability TEST_FILTER "*Full*" PROPERTIES LABELS "stability-full" TIMEOUT 3600

@@ -16,7 +16,16 @@
 #include <memory>
 #include <string>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
+
 #include "engine/factory.hpp"
+#include "run/run.hpp"
+#include "scene/network_file.hpp"
+#include "scene/scene.hpp"
 #include "bridge/closed_loop.hpp"
 #include "physics/forces.hpp"
 #include "physics/params.hpp"
@@ -172,6 +181,96 @@ TEST(NeuralStabilityFast, EmptyCircuitEveryBackend) {
 }
 TEST(NeuralStabilityFull, EmptyCircuitLong) {
   for (const char* b : {"rtl", "hls", "float"}) empty_circuit(b, 5.0);
+}
+
+// Networks that come as files (scene/network_file.hpp, scene/neuroml.hpp)
+// run through the whole program, as a user's would.
+namespace fs = std::filesystem;
+
+std::string file_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The crawl scene's body with `network` as driver.network, for 0.2 s.
+scene::Scene network_scene(const std::string& network) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "worm": {"preset": "physiological", "rings": 25, "nodes_per_ring": 4, "lying_on": "left"},
+    "medium": {"floor": true, "drag_normal_pa_s": 128, "drag_ratio": 40},
+    "driver": {"type": "neural", "backend": "hls", "command": "forward", "command_mV": 60},
+    "run": {"duration_s": 0.2, "trajectory_every": 10}})");
+  j["driver"]["network"] = network;
+  return scene::parse_scene(j, "network-cell.json");
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("lockworm-stability-" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+// A network file can hold conductances that make forward Euler overshoot:
+// here every synapse and junction of the motor circuit at 1.5 nS on 1 pF,
+// so a neuron's per-step gain dt (gL + sum g) / C reaches about 3. Each
+// entry fits the engine's K format, so the file is accepted. float stops
+// with an error naming the step and the neuron, leaving no output; the
+// fixed-point engines saturate V at the format's limits and complete,
+// bit-identical to each other.
+TEST(NeuralStabilityFast, OvershootingNetworkFileStopsOnFloatAndSaturatesTheEngines) {
+  Circuit c = motor_circuit();
+  for (ChemicalSynapse& syn : c.network.chemical) syn.conductance_nS = 1.5;
+  for (GapJunction& g : c.network.gap) g.conductance_nS = 1.5;
+  const fs::path file = fs::path(::testing::TempDir()) / "lockworm-stability-overshoot.json";
+  {
+    std::ofstream out(file);
+    scene::write_network(c, "the motor circuit with every conductance at 1.5 nS", out);
+  }
+  const scene::Scene scene = network_scene(file.string());
+  run::RunOptions options;
+  options.backend = "float";
+  const fs::path float_out = fresh("overshoot-float");
+  try {
+    run::run_scene(scene, float_out, options);
+    ADD_FAILURE() << "the float backend completed a diverging network";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("neural step "), std::string::npos) << what;
+    EXPECT_NE(what.find("forward Euler diverged"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(float_out)) << "a stopped run leaves no output";
+  std::string neurons[2];
+  int k = 0;
+  for (const char* backend : {"rtl", "hls"}) {
+    options.backend = backend;
+    const fs::path out = fresh(std::string("overshoot-") + backend);
+    run::run_scene(scene, out, options);
+    neurons[k++] = file_bytes(out / "neurons.csv");
+    const std::string trajectory = file_bytes(out / "trajectory.csv");
+    EXPECT_EQ(trajectory.find("nan"), std::string::npos) << backend;
+    EXPECT_EQ(trajectory.find("inf"), std::string::npos) << backend;
+    fs::remove_all(out);
+  }
+  EXPECT_NE(neurons[1].find(",-128,"), std::string::npos) << "no neuron reached the V format's limit: not an extreme";
+  EXPECT_EQ(neurons[0], neurons[1]) << "rtl and hls saturate the same way";
+  fs::remove(file);
+}
+
+// A NeuroML2 import (two cells and a muscle, c302's shape) in closed loop on
+// every backend: each completes, and rtl and hls agree bit for bit.
+TEST(NeuralStabilityFast, ImportedNeuromlNetworkEveryBackend) {
+  const scene::Scene scene = network_scene(LOCKWORM_TEST_DATA "/neuroml/two-cells.nml");
+  std::string neurons[3];
+  int k = 0;
+  for (const char* backend : {"rtl", "hls", "float"}) {
+    run::RunOptions options;
+    options.backend = backend;
+    const fs::path out = fresh(std::string("neuroml-") + backend);
+    run::run_scene(scene, out, options);
+    neurons[k++] = file_bytes(out / "neurons.csv");
+    fs::remove_all(out);
+  }
+  EXPECT_EQ(neurons[0], neurons[1]);
+  EXPECT_FALSE(neurons[2].empty());
 }
 
 }  // namespace
