@@ -236,12 +236,13 @@ int main(int argc, char** argv) {
       const auto scene = lockworm::scene::load_scene(check_file, scene_changes());
       const auto model = lockworm::physics::Model::worm(scene.physics);
       // The circuit too: its tables are found, its ablations and overrides
-      // name neurons it has.
-      if (scene.neural.enabled) (void)lockworm::scene::scene_circuit(scene);
+      // name neurons it has (the explanation builds it, once, before "ok").
+      std::vector<std::string> explanation;
+      if (explain) explanation = lockworm::scene::explain_scene(scene);
+      else if (scene.neural.enabled) (void)lockworm::scene::scene_circuit(scene);
       std::cout << check_file << ": ok (" << model.node_count() << " nodes, " << model.geometry().springs.size()
                 << " springs, " << model.hexes().size() << " hexahedra, preset " << scene.physics.preset << ")\n";
-      if (explain)
-        for (const std::string& line : lockworm::scene::explain_scene(scene)) std::cout << "  " << line << '\n';
+      for (const std::string& line : explanation) std::cout << "  " << line << '\n';
       return 0;
     }
     if (*network) {
