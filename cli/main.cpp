@@ -149,17 +149,7 @@ int main(int argc, char** argv) {
                     "A lockworm network file to run instead of the scene's circuit (docs/network-format.md)")
         ->check(CLI::ExistingFile);
   };
-  const auto scene_changes = [&] {
-    std::vector<std::string> all = settings;
-    if (!network_file.empty()) {
-      // From the working folder, as the user typed it (a scene's own
-      // driver.network is relative to the scene file).
-      all.push_back("driver.circuit=network-file");
-      all.push_back("driver.network=" + nlohmann::json(std::filesystem::absolute(network_file).string()).dump());
-    }
-    if (duration > 0.0) all.push_back("run.duration_s=" + nlohmann::json(duration).dump());  // exact round trip
-    return all;
-  };
+  const auto scene_changes = [&] { return lockworm::scene::scene_settings(settings, network_file, duration); };
 
   std::string scene_file;
   std::string out_dir;
@@ -230,12 +220,7 @@ int main(int argc, char** argv) {
     if (*bench->bench) return lockworm::study::run_bench_command(*bench);
     if (*check) {
       const auto scene = lockworm::scene::load_scene(check_file, scene_changes());
-      const auto model = lockworm::physics::Model::worm(scene.physics);
-      // The circuit too: its tables are found, its ablations and overrides
-      // name neurons it has.
-      if (scene.neural.enabled) (void)lockworm::scene::scene_circuit(scene);
-      std::cout << check_file << ": ok (" << model.node_count() << " nodes, " << model.geometry().springs.size()
-                << " springs, " << model.hexes().size() << " hexahedra, preset " << scene.physics.preset << ")\n";
+      std::cout << check_file << ": " << lockworm::scene::check_scene(scene) << '\n';
       if (explain)
         for (const std::string& line : lockworm::scene::explain_scene(scene)) std::cout << "  " << line << '\n';
       return 0;

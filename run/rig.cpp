@@ -14,7 +14,7 @@ std::unique_ptr<NeuralRig> make_neural_rig(const scene::Scene& scene, const phys
   if (!nd.enabled) throw scene::SceneError(scene.source + ": driver.type: the scene has no neural engine (sine)");
   const std::string backend = options.backend.empty() ? nd.backend : options.backend;
   auto rig = std::make_unique<NeuralRig>();
-  rig->circuit = scene::scene_circuit(scene);  // only the senses a stimulus drives
+  rig->circuit = scene::scene_circuit(scene, options.senses);  // only the senses a stimulus drives
   const std::optional<hls::Formats> formats = options.formats ? options.formats : nd.engine_formats;
   rig->backend = formats ? engine::make_backend(backend, rig->circuit.network, nd.neural_dt, *formats, options.rtl)
                          : engine::make_backend(backend, rig->circuit.network, nd.neural_dt, options.rtl);

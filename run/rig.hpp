@@ -6,6 +6,7 @@
 // formats, stimuli) reaches each of them the same way.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,6 +26,9 @@ struct RigOptions {
   std::string backend;                  // rtl | hls | float; empty: the scene's driver.backend
   std::optional<hls::Formats> formats;  // engine word widths; unset: the scene's driver.engine_formats
   engine::RtlOptions rtl;               // the rtl backend's waveform
+  // Senses that get a sensory channel although no stimulus of the scene
+  // drives them, for stimuli added while the rig runs (scene_circuit()).
+  std::array<bool, neural::kSenseCount> senses{};
 };
 
 struct NeuralRig {

@@ -82,6 +82,9 @@ struct Scene {
 };
 
 Scene load_scene(const std::filesystem::path& file);
+// The scene file's JSON document, unchecked (SceneError naming the file when
+// it cannot be read or is not JSON).
+nlohmann::json read_scene_document(const std::filesystem::path& file);
 // The same with command-line changes applied to the document before it is
 // checked (so they are checked like the file, and recorded in the resolved
 // scene): each "key.path=value" sets one key, creating objects on the way

@@ -17,7 +17,7 @@ namespace lockworm::scene {
 
 namespace fs = std::filesystem;
 
-neural::Circuit scene_circuit(const Scene& scene) {
+neural::Circuit scene_circuit(const Scene& scene, const std::array<bool, neural::kSenseCount>& also) {
   const NeuralDriver& nd = scene.neural;
   neural::Circuit circuit;
   if (nd.network) {
@@ -48,8 +48,10 @@ neural::Circuit scene_circuit(const Scene& scene) {
   // No sensory channel without a stimulus that drives it: the neurons stay
   // (they are part of the circuit), their input is not computed.
   const auto driven = driven_senses(scene);
-  std::erase_if(circuit.sensors,
-                [&](const neural::SensoryNeuron& n) { return !driven[static_cast<std::size_t>(n.sense)]; });
+  std::erase_if(circuit.sensors, [&](const neural::SensoryNeuron& n) {
+    const auto s = static_cast<std::size_t>(n.sense);
+    return !driven[s] && !also[s];
+  });
   return circuit;
 }
 
@@ -58,6 +60,25 @@ std::array<bool, neural::kSenseCount> driven_senses(const Scene& scene) {
   for (const auto& stimulus : scene.stimuli)
     for (const neural::Sense s : stimulus->senses()) on[static_cast<std::size_t>(s)] = true;
   return on;
+}
+
+std::string check_scene(const Scene& scene) {
+  const physics::Model model = physics::Model::worm(scene.physics);
+  if (scene.neural.enabled) (void)scene_circuit(scene);
+  std::ostringstream s;
+  s << "ok (" << model.node_count() << " nodes, " << model.geometry().springs.size() << " springs, "
+    << model.hexes().size() << " hexahedra, preset " << scene.physics.preset << ")";
+  return s.str();
+}
+
+std::vector<std::string> scene_settings(std::vector<std::string> settings, const std::string& network_file,
+                                        double duration_s) {
+  if (!network_file.empty()) {
+    settings.push_back("driver.circuit=network-file");
+    settings.push_back("driver.network=" + nlohmann::json(fs::absolute(network_file).string()).dump());
+  }
+  if (duration_s > 0.0) settings.push_back("run.duration_s=" + nlohmann::json(duration_s).dump());  // exact round trip
+  return settings;
 }
 
 std::vector<std::string> explain_scene(const Scene& scene) {
