@@ -6,11 +6,18 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The static libraries are linked into the Python module (a shared object)
+# as well as into the programs.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(LOCKWORM_WERROR "Treat warnings in project code as errors" OFF)
 option(LOCKWORM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LOCKWORM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(LOCKWORM_FUZZ "Build only the parsers and their libFuzzer targets (clang; tests/fuzz)" OFF)
+option(LOCKWORM_PYTHON "Build the lockworm Python module (python/; needs pybind11-dev, python3-dev)" ON)
+# Debian's interpreter, never another one found first on PATH: Debian's
+# python3-numpy, python3-pytest and pybind11-dev are installed for it only.
+set(Python3_EXECUTABLE "/usr/bin/python3" CACHE FILEPATH "Python interpreter the lockworm module is built and tested for")
 set(LOCKWORM_CONNECTOME_DIR "${PROJECT_SOURCE_DIR}/../shared/data/connectome" CACHE PATH
     "Folder with the published connectome tables (read in place, never copied)")
 
@@ -60,6 +67,11 @@ add_subdirectory(run)
 add_subdirectory(report)
 add_subdirectory(study)
 add_subdirectory(cli)
+# The Python module loads into an uninstrumented interpreter, which an
+# ASan-built shared object cannot run in: none in the sanitize tree.
+if(LOCKWORM_PYTHON AND NOT LOCKWORM_SANITIZE)
+  add_subdirectory(python)
+endif()
 add_subdirectory(tests)
 if(LOCKWORM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libpugixml-dev
   libgtest-dev libbenchmark-dev
   verilator iverilog yosys nextpnr-ice40 fpga-icestorm python3
+  pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
   clang libclang-rt-14-dev
 )
