@@ -80,5 +80,20 @@ add_subdirectory(stability)
 
 # make install into a scratch prefix: the installed program runs a shipped
 # scene from its installed copy and finds the installed connectome tables.
-add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${CMAKE_BINARY_DIR} ${LOCKWORM_CONNECTOME_DIR})
+# With the Python module: it is installed too, and imports from elsewhere.
+if(TARGET lockworm_python)
+  set(installed_python ${LOCKWORM_PYTHON_INSTALL_DIR} ${Python3_EXECUTABLE})
+endif()
+add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${CMAKE_BINARY_DIR} ${LOCKWORM_CONNECTOME_DIR}
+         ${installed_python})
 set_tests_properties(install PROPERTIES LABELS system)
+
+# The Python module (python/) against the program, under Debian's
+# interpreter and pytest (tests/python). Not in the sanitize tree, which has
+# no module.
+if(TARGET lockworm_python)
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python PROPERTIES LABELS "python;system"
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LOCKWORM_CLI=$<TARGET_FILE:lockworm>")
+endif()
