@@ -11,8 +11,10 @@ import copy
 import csv
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -228,3 +230,25 @@ def test_the_example_runs():
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[0].endswith("neurons on hls") and "crawling" in lines[1] and "after touch" in lines[2]
+
+
+def test_ctrl_c_stops_a_run_with_nothing_written(tmp_path):
+    """SIGINT during lockworm.run (the GIL released) raises KeyboardInterrupt
+    between two steps and leaves no output folder, as the program does."""
+    out = tmp_path / "long"
+    code = f"import lockworm; lockworm.run({SHORT!r}, out={str(out)!r}, backend='hls', duration=600)"
+    p = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True)
+    try:
+        staging = tmp_path / "long.partial"
+        for _ in range(300):  # until the run has started writing
+            if staging.exists():
+                break
+            time.sleep(0.05)
+        assert staging.exists()
+        time.sleep(0.3)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert p.returncode != 0 and "KeyboardInterrupt" in err
+    assert not out.exists() and not staging.exists()
