@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <chrono>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -53,8 +54,14 @@ scene::Scene read_scene(const std::optional<fs::path>& file, const std::string& 
 
 // Asked between steps with the GIL released: whether Python has a pending
 // signal (Ctrl-C). Its handler runs here and leaves KeyboardInterrupt set,
-// raised once the call returns to Python.
+// raised once the call returns to Python. At most every 50 ms of wall time:
+// taking the GIL at every step would make the steps wait on any other busy
+// Python thread (up to its 5 ms switch interval each).
 bool python_interrupted() {
+  thread_local auto last = std::chrono::steady_clock::time_point{};
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last < std::chrono::milliseconds(50)) return false;
+  last = now;
   py::gil_scoped_acquire gil;
   return PyErr_CheckSignals() != 0;
 }

@@ -14,6 +14,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -252,3 +253,20 @@ def test_ctrl_c_stops_a_run_with_nothing_written(tmp_path):
         p.kill()
     assert p.returncode != 0 and "KeyboardInterrupt" in err
     assert not out.exists() and not staging.exists()
+
+
+def test_stepping_releases_the_gil():
+    """Another Python thread keeps running while a Simulation steps: its
+    longest pause is short next to the step() call (a held GIL would stop
+    it for the whole call)."""
+    sim = lockworm.Simulation(SHORT, backend="hls")
+    stepping = threading.Thread(target=sim.step, args=(300,))
+    start = last = time.perf_counter()
+    longest = 0.0
+    stepping.start()  # returns once the new thread lets go of the GIL
+    while stepping.is_alive():
+        now = time.perf_counter()
+        longest, last = max(longest, now - last), now
+    took = time.perf_counter() - start
+    assert sim.neural_steps == 300
+    assert took > 0.2 and longest < took / 4, (took, longest)
