@@ -92,7 +92,7 @@ def run(scene, out, backend=None, duration=None, set=None, report=True):
 
 class Table:
     """One output table (a CSV file of the run): ``columns`` (the header's
-    names), ``table["AVBL_mV"]`` one column as a numpy array, ``values`` the
+    names), ``table["AVB_mV"]`` one column as a numpy array, ``values`` the
     whole table as a 2-D float64 array (rows x columns) when every column is
     numeric. Empty cells are NaN; a text column is an array of str."""
 
@@ -144,8 +144,8 @@ def _column(cells):
 
 
 class Run:
-    """The outputs of a finished run in ``folder`` (docs/outputs in
-    README.md): ``summary`` and ``scene`` (the resolved scene) as dicts, each
+    """The outputs of a finished run in ``folder`` (what lockworm run
+    writes): ``summary`` and ``scene`` (the resolved scene) as dicts, each
     table as a :class:`Table` (``trajectory``, ``neurons``, ``muscles``,
     ``stimuli``; None when the run has no such table), read when first used."""
 
