@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <array>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -27,7 +28,7 @@
 #include "run/run.hpp"
 #include "scene/scene.hpp"
 #include "scene/scene_model.hpp"
-#include "stimuli/touch.hpp"
+#include "stimuli/stimulus.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -110,6 +111,8 @@ class Simulation {
                                   neural::Sense::harsh_touch_anterior, neural::Sense::harsh_touch_posterior})
       options.senses[static_cast<std::size_t>(s)] = true;
     rig_ = run::make_neural_rig(scene_, model_, state_, stepper_, options);
+    channels_ = scene::driven_senses(scene_);
+    for (std::size_t s = 0; s < channels_.size(); ++s) channels_[s] = channels_[s] || options.senses[s];
     for (const neural::Neuron& n : rig_->circuit.network.neurons) {
       index_[n.name] = static_cast<int>(names_.size());
       names_.push_back(n.name);
@@ -171,20 +174,27 @@ class Simulation {
     return a;
   }
 
-  // A touch from now for duration_s, as a stimuli[] element of the scene
-  // would give it (docs/scene.md, stimuli/touch.hpp).
-  void touch(double position, double force_uN, double duration_s, const std::string& kind) {
-    using Kind = stimuli::TouchStimulus::Kind;
-    const std::map<std::string, Kind> kinds{{"gentle", Kind::gentle}, {"harsh", Kind::harsh}, {"tap", Kind::tap}};
-    const auto k = kinds.find(kind);
-    if (k == kinds.end()) throw py::value_error("touch: kind '" + kind + "' is not allowed; allowed: gentle, harsh, tap");
-    if (!(position >= 0.0 && position <= 1.0))
-      throw py::value_error("touch: position " + std::to_string(position) + " is not allowed; allowed: 0..1 (0 = head)");
-    if (!(force_uN >= 0.0 && force_uN <= 1e3))
-      throw py::value_error("touch: force_uN " + std::to_string(force_uN) + " is not allowed; allowed: 0..1000 uN");
-    if (!(duration_s > 0.0))
-      throw py::value_error("touch: duration_s " + std::to_string(duration_s) + " is not allowed; allowed: > 0 s");
-    scene_.stimuli.push_back(std::make_shared<stimuli::TouchStimulus>(k->second, state_.time, duration_s, position, force_uN));
+  // One stimuli[] element of a scene (JSON text), read by the same
+  // registry as the scene's own, joining them from now on: its time_s, if
+  // it has one, is simulated time. Each sense it drives must have its
+  // channel (the touches always do; another kind needs one of its kind in
+  // the scene), or it would act on nothing.
+  void add_stimulus(const std::string& text, const std::string& name) {
+    nlohmann::json element, resolved;
+    try {
+      element = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw scene::SceneError(name + ": not valid JSON: " + e.what());
+    }
+    scene::Reader reader(element, "", name, resolved);
+    std::shared_ptr<const stimuli::Stimulus> stimulus = stimuli::read_stimulus(reader);
+    reader.finish();
+    for (const neural::Sense sense : stimulus->senses())
+      if (!channels_[static_cast<std::size_t>(sense)])
+        throw scene::SceneError(name + ": a " + stimulus->type() + " drives " + neural::to_string(sense) +
+                                ", which has no sensory channel here: put a " + stimulus->type() +
+                                " in the scene's stimuli[] (it may start late) so the circuit gets one");
+    scene_.stimuli.push_back(std::move(stimulus));
   }
 
   // Extra drive (mV, as the encoder's drive: I/gL) added to one neuron at
@@ -206,6 +216,7 @@ class Simulation {
   std::vector<std::string> names_;
   std::map<std::string, int> index_;
   std::vector<std::pair<int, double>> injected_;
+  std::array<bool, neural::kSenseCount> channels_{};  // senses with a sensory channel
 };
 
 }  // namespace
@@ -237,8 +248,7 @@ PYBIND11_MODULE(_lockworm, m) {
       .def("midline", &Simulation::midline)
       .def("neuron_voltages", &Simulation::neuron_voltages)
       .def("muscle_activations", &Simulation::muscle_activations)
-      .def("touch", &Simulation::touch, py::arg("position"), py::arg("force_uN"), py::arg("duration_s"),
-           py::arg("kind"))
+      .def("add_stimulus", &Simulation::add_stimulus, py::arg("text"), py::arg("name"))
       .def("inject", &Simulation::inject, py::arg("neuron"), py::arg("mV"));
   m.attr("muscle_names") = anatomy::muscle_names();
 }

@@ -264,13 +264,30 @@ class Simulation:
         muscles.csv; the body receives muscle_gain x theta one neural step later."""
         return self._sim.muscle_activations()
 
-    def touch(self, position=0.1, force_uN=1.0, duration_s=0.1, kind="gentle"):
-        """A touch from now on for ``duration_s``: ``kind`` gentle (ALM/AVM on the
-        anterior half, PLM/PVM on the posterior), harsh (FLP, PVD) or tap (every
-        gentle touch neuron), at ``position`` along the body (0 head, 1 tail),
-        as a touch in the scene's stimuli[] would (docs/scene.md)."""
-        self._sim.touch(float(position), float(force_uN), float(duration_s), kind)
+    def add_stimulus(self, stimulus):
+        """Adds one element of a scene's stimuli[] (a dict, docs/scene.md), read
+        and checked as the scene's own are; a ``time_s`` in it is simulated time.
+        A bad key raises ValueError naming it."""
+        self._sim.add_stimulus(json.dumps(stimulus, default=_json_default), "add_stimulus")
         return self
+
+    def touch(self, position=0.1, force_uN=None, duration_s=None, kind="gentle"):
+        """A touch from now on: ``kind`` gentle (ALM/AVM on the anterior half,
+        PLM/PVM on the posterior), harsh (FLP, PVD) or tap (every gentle touch
+        neuron), at ``position`` along the body (0 head, 1 tail; not for a
+        tap), as the scene's stimuli[] element of that type starting now
+        would; ``force_uN`` and ``duration_s`` default as there."""
+        types = {"gentle": "touch", "harsh": "harsh_touch", "tap": "tap"}
+        if kind not in types:
+            raise ValueError(f"touch: kind {kind!r} is not allowed; allowed: gentle, harsh, tap")
+        element = {"type": types[kind], "time_s": self.time}
+        if kind != "tap":
+            element["position"] = position
+        if force_uN is not None:
+            element["force_uN"] = force_uN
+        if duration_s is not None:
+            element["duration_s"] = duration_s
+        return self.add_stimulus(element)
 
     def inject(self, neuron, mV):
         """Adds ``mV`` of drive (as the sensory encoder's drive, I/gL) to

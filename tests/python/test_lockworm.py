@@ -157,6 +157,13 @@ def test_touch_from_python_acts_as_the_scenes_touch(tmp_path):
     assert g9(untouched.neuron_voltages()) != neurons[50][1:]
     with pytest.raises(ValueError, match="allowed: gentle, harsh, tap"):
         sim.touch(kind="pinch")
+    # Stimuli added from Python are read by the scene's own stimulus reader.
+    with pytest.raises(ValueError, match=r"^add_stimulus: forse_uN: unknown key; allowed here: type, time_s"):
+        sim.add_stimulus({"type": "touch", "forse_uN": 1.0})
+    with pytest.raises(ValueError, match=r"^add_stimulus: position: 2 is out of range"):
+        sim.touch(position=2)
+    with pytest.raises(ValueError, match="no sensory channel here"):
+        sim.add_stimulus({"type": "chemical"})
 
 
 def test_inject_drives_a_neuron_as_the_command_does(tmp_path):
