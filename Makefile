@@ -21,7 +21,8 @@ demo: build
 	build/bin/lockworm run $(DEMO_SCENE) --out $(DEMO_OUT)
 
 # The program, the scenes and the docs under PREFIX (bin/, share/lockworm/,
-# share/doc/lockworm/).
+# share/doc/lockworm/) and the Python package (lib/python3.11/dist-packages/
+# lockworm, on Debian's path for PREFIX=/usr/local; python/README.md).
 PREFIX ?= /usr/local
 install: build
 	cmake --install build --prefix $(PREFIX)
