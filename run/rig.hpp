@@ -6,6 +6,7 @@
 // formats, stimuli) reaches each of them the same way.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,9 @@ struct RigOptions {
   // kept in its checkpoint, so that it goes on with the network it started
   // with even when the network file or the connectome tables have changed.
   std::optional<neural::Circuit> circuit;
+  // Senses that get a sensory channel although no stimulus of the scene
+  // drives them, for stimuli added while the rig runs (scene_circuit()).
+  std::array<bool, neural::kSenseCount> senses{};
 };
 
 struct NeuralRig {
