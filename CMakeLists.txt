@@ -20,6 +20,11 @@ find_package(CLI11 REQUIRED)
 find_package(pugixml REQUIRED)  # NeuroML2 import (scene/neuroml.hpp)
 find_package(GTest REQUIRED)
 find_package(verilator REQUIRED)
+# run.format "hdf5" (run/hdf5.hpp): the C library, Debian's libhdf5-dev,
+# through pkg-config (FindHDF5 would need the C language enabled for its
+# test compile).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 include(cmake/cholmod.cmake)
 
 # Warnings for project targets only; Eigen and the system headers stay quiet.

@@ -115,6 +115,12 @@ std::unique_ptr<TableWriter> open_table(TableFormat format, const fs::path& file
 
 }  // namespace
 
+std::vector<std::string> column_names(const std::vector<Column>& columns) {
+  std::vector<std::string> names;
+  for (const Column& c : columns) names.push_back(c.name);
+  return names;
+}
+
 std::unique_ptr<TableWriter> create_table(TableFormat format, const fs::path& file,
                                           const std::vector<std::string>& columns) {
   return open_table(format, file, columns, nullptr);

@@ -1,9 +1,9 @@
 // The run's outputs as tables it appends rows to while it runs, each written
 // to its file in the staging folder as the rows come (DESIGN.md, "Outputs"):
 // memory stays flat however long the run, and a checkpoint keeps only where
-// each table stands. One interface, so that another format (HDF5) can sit
-// behind the same calls; today's formats are CSV (the tables users read) and
-// raw float64 records (what the run reads back itself).
+// each table stands. One interface, whatever the format: CSV (the tables
+// users read), raw float64 records (what the run reads back itself), or
+// datasets of one HDF5 file (run/hdf5.hpp; run.format "hdf5").
 #pragma once
 
 #include <cstdint>
@@ -35,6 +35,17 @@ struct WriterPosition {
 
 // One field of a row: empty, a number, an integer or a text.
 using Cell = std::variant<std::monostate, double, std::int64_t, std::string_view>;
+
+// A column of a table: its name (the CSV header's), its unit and what its
+// cells hold. CSV and f64 tables use the names only; an HDF5 table stores
+// all three (run/hdf5.hpp).
+enum class ColumnType { real, integer, text };
+struct Column {
+  std::string name;
+  std::string unit;  // "" when dimensionless, or a text column
+  ColumnType type = ColumnType::real;
+};
+std::vector<std::string> column_names(const std::vector<Column>& columns);
 
 class TableWriter {
  public:
