@@ -40,6 +40,6 @@ add_library(lockworm_report STATIC report.cpp ${bundle_cpp})
 target_include_directories(lockworm_report PUBLIC ${PROJECT_SOURCE_DIR})
 # scene: the scene parser; analysis: the kymograph's curvature; neural: its
 # CSV reader (stimuli.csv); atomic_file: the page is written, then renamed
-# (run/atomic_file.hpp).
+# (run/atomic_file.hpp); tables: the HDF5 reader (run.h5).
 target_link_libraries(lockworm_report PUBLIC lockworm_scene PRIVATE lockworm_analysis lockworm_neural lockworm_physics
-                      lockworm_anatomy lockworm_atomic_file nlohmann_json::nlohmann_json lockworm_warnings)
+                      lockworm_anatomy lockworm_atomic_file lockworm_tables nlohmann_json::nlohmann_json lockworm_warnings)

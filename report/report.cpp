@@ -28,6 +28,7 @@
 #include "physics/sine_driver.hpp"
 #include "report/bundle.hpp"
 #include "run/atomic_file.hpp"
+#include "run/hdf5.hpp"
 
 namespace lockworm::report {
 
@@ -37,8 +38,10 @@ using nlohmann::json;
 namespace {
 
 constexpr std::string_view kRunFolder =
-    "a lockworm run folder holds summary.json, scene.resolved.json and trajectory.csv "
-    "(lockworm run SCENE --out DIR writes them)";
+    "a lockworm run folder holds summary.json, scene.resolved.json and trajectory.csv, or run.h5 with "
+    "run.format \"hdf5\" (lockworm run SCENE --out DIR writes them)";
+// With run.format "hdf5" the run's tables are datasets of this file.
+constexpr const char* kHdf5File = "run.h5";
 
 std::string read_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -116,11 +119,26 @@ SummaryFile read_summary(const fs::path& file) {
   return s;
 }
 
-// A comma-separated table of numbers as lockworm writes them (trajectory,
-// neurons, muscles): a header line of column names, then one record per line,
-// every field a finite decimal number. Read one record at a time: a long
-// run's tables are far larger than what the page keeps of them.
-class NumericCsv {
+// A table of numbers of the run (trajectory, neurons, muscles): column
+// names, then records of finite numbers, one per column, read one record at
+// a time: a long run's tables are far larger than what the page keeps of
+// them. From NAME.csv or the dataset /NAME of run.h5.
+class NumericTable {
+ public:
+  virtual ~NumericTable() = default;
+  virtual const std::vector<std::string>& header() const = 0;
+  // Where the record read last is ("FILE:LINE: "), the header, and the
+  // first record.
+  virtual std::string where() const = 0;
+  virtual std::string where_header() const = 0;
+  virtual std::string where_first() const = 0;
+  // The next record, one value per header column; false at the end.
+  virtual bool next(std::vector<double>& values) = 0;
+};
+
+// The CSV file: a header line of column names, then one record per line,
+// every field a finite decimal number.
+class NumericCsv final : public NumericTable {
  public:
   explicit NumericCsv(fs::path file) : file_(std::move(file)), in_(file_, std::ios::binary) {
     if (!in_) throw ReportError(file_.string() + ": cannot be read (missing?); " + std::string(kRunFolder));
@@ -134,14 +152,12 @@ class NumericCsv {
     }
   }
 
-  const std::vector<std::string>& header() const { return header_; }
-  const fs::path& file() const { return file_; }
-  // "FILE:LINE: " of the line read last.
-  std::string where() const { return file_.string() + ":" + std::to_string(line_number_) + ": "; }
-  std::string where_header() const { return file_.string() + ":1: "; }
+  const std::vector<std::string>& header() const override { return header_; }
+  std::string where() const override { return file_.string() + ":" + std::to_string(line_number_) + ": "; }
+  std::string where_header() const override { return file_.string() + ":1: "; }
+  std::string where_first() const override { return file_.string() + ":2: "; }
 
-  // The next record, one value per header column; false at the end.
-  bool next(std::vector<double>& values) {
+  bool next(std::vector<double>& values) override {
     if (!read_line()) return false;
     values.resize(header_.size());
     const char* p = line_.data();
@@ -184,6 +200,66 @@ class NumericCsv {
   std::vector<std::string> header_;
 };
 
+// The dataset of run.h5 (run/hdf5.hpp): its "columns" attribute is the
+// header; a record is a row (counted from 1 in messages).
+class NumericHdf5 final : public NumericTable {
+ public:
+  NumericHdf5(const fs::path& file, const std::string& name) try
+      : file_(run::Hdf5File::open(file)), table_(file_, name) {
+    for (const run::Column& c : table_.columns()) header_.push_back(c.name);
+  } catch (const run::OutputError& e) {
+    throw ReportError(e.what());
+  }
+
+  const std::vector<std::string>& header() const override { return header_; }
+  std::string where() const override { return table_.where() + ": row " + std::to_string(row_) + ": "; }
+  std::string where_header() const override { return table_.where() + ": attribute columns: "; }
+  std::string where_first() const override { return table_.where() + ": row 1: "; }
+
+  bool next(std::vector<double>& values) override {
+    try {
+      if (!table_.next(values)) return false;
+    } catch (const run::OutputError& e) {
+      throw ReportError(e.what());
+    }
+    ++row_;
+    for (std::size_t c = 0; c < values.size(); ++c)
+      if (!std::isfinite(values[c]))
+        throw ReportError(where() + "column " + std::to_string(c + 1) + " (" + header_[c] +
+                          ") is not finite; allowed: a finite number");
+    return true;
+  }
+
+ private:
+  run::Hdf5File file_;
+  run::Hdf5TableReader table_;
+  std::vector<std::string> header_;
+  std::uint64_t row_ = 0;
+};
+
+// Where a table of the run folder is: RUN_DIR/NAME.csv, or the dataset
+// /NAME of RUN_DIR/run.h5 when the run wrote that file.
+struct TableSource {
+  fs::path run_dir;
+  std::string name;
+
+  bool hdf5() const { return fs::exists(run_dir / kHdf5File); }
+  // How the page names it (its "source").
+  std::string label() const { return hdf5() ? std::string(kHdf5File) + ":/" + name : name + ".csv"; }
+  bool exists() const {
+    if (!hdf5()) return fs::exists(run_dir / (name + ".csv"));
+    try {
+      return run::Hdf5File::open(run_dir / kHdf5File).has_dataset(name);
+    } catch (const run::OutputError& e) {
+      throw ReportError(e.what());
+    }
+  }
+  std::unique_ptr<NumericTable> open() const {
+    if (hdf5()) return std::make_unique<NumericHdf5>(run_dir / kHdf5File, name);
+    return std::make_unique<NumericCsv>(run_dir / (name + ".csv"));
+  }
+};
+
 std::string number_text(double v) {
   std::ostringstream s;
   s << std::setprecision(9) << v;
@@ -191,7 +267,7 @@ std::string number_text(double v) {
 }
 
 // Checks that times never go back.
-void check_time_order(const NumericCsv& csv, double previous, double time) {
+void check_time_order(const NumericTable& csv, double previous, double time) {
   if (time < previous)
     throw ReportError(csv.where() + "time_s " + number_text(time) + " is before the previous record's " +
                       number_text(previous) + "; allowed: non-decreasing times");
@@ -311,11 +387,12 @@ std::size_t expected_trajectory_rows(const SummaryFile& s) {
   return static_cast<std::size_t>(1 + s.steps / every + (s.steps % every != 0 ? 1 : 0));
 }
 
-// Reads and checks trajectory.csv, calling `kept` with the node positions
+// Reads and checks the trajectory, calling `kept` with the node positions
 // (x y z of every node) of each row the page plays, in order.
 using KeptRow = std::function<void(std::span<const double> positions)>;
-Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summary, const KeptRow& kept) {
-  NumericCsv csv(file);
+Frames read_trajectory(const TableSource& source, int nodes, const SummaryFile& summary, const KeptRow& kept) {
+  const std::unique_ptr<NumericTable> table = source.open();
+  NumericTable& csv = *table;
   const auto& header = csv.header();
   const std::size_t columns = 1 + 3 * static_cast<std::size_t>(nodes);
   const std::string layout = "time_s, then n<i>_x_m, n<i>_y_m, n<i>_z_m of each of the " + std::to_string(nodes) +
@@ -360,7 +437,7 @@ Frames read_trajectory(const fs::path& file, int nodes, const SummaryFile& summa
 
 // A table of time_s then one value per channel (neurons.csv, muscles.csv):
 // its channel names from the header, checked.
-std::vector<std::string> channel_names(const NumericCsv& csv, std::string_view unit_suffix, std::string_view what) {
+std::vector<std::string> channel_names(const NumericTable& csv, std::string_view unit_suffix, std::string_view what) {
   const auto& header = csv.header();
   if (header.empty() || header[0] != "time_s")
     throw ReportError(csv.where_header() + "column 1 is '" + (header.empty() ? "" : header[0]) +
@@ -383,7 +460,7 @@ std::vector<std::string> channel_names(const NumericCsv& csv, std::string_view u
 // time is nearest (the earlier one on a tie), so its columns line up with the
 // 3D view's frames. `take` gets each frame's record (time first) in frame
 // order; the return value is the number of records.
-std::size_t sample_at_frames(NumericCsv& csv, const std::vector<double>& frame_times,
+std::size_t sample_at_frames(NumericTable& csv, const std::vector<double>& frame_times,
                              const std::function<void(std::span<const double>)>& take) {
   std::vector<double> previous, current;
   std::size_t frame = 0, records = 0;
@@ -400,7 +477,7 @@ std::size_t sample_at_frames(NumericCsv& csv, const std::vector<double>& frame_t
     ++records;
   }
   if (records == 0)
-    throw ReportError(csv.file().string() + ":2: no records; allowed: one record per neural step after the header");
+    throw ReportError(csv.where_first() + "no records; allowed: one record per neural step after the header");
   for (; frame < frame_times.size(); ++frame) take(previous);
   return records;
 }
@@ -477,9 +554,10 @@ json muscle_data(PageData& page, const fs::path& run_dir, const scene::Scene& sc
   const auto& names = anatomy::muscle_names();
   json out;
   ChannelWalk walk;
-  const fs::path file = run_dir / "muscles.csv";
-  if (fs::exists(file)) {
-    NumericCsv csv(file);
+  const TableSource source{run_dir, "muscles"};
+  if (source.exists()) {
+    const std::unique_ptr<NumericTable> table = source.open();
+    const NumericTable& csv = *table;
     const std::string what = "the 95 body-wall muscles by name (MDL01..24, MDR01..24, MVL01..23, MVR01..24)";
     // Columns by name, checked before the records are read.
     const auto& header = csv.header();
@@ -496,15 +574,15 @@ json muscle_data(PageData& page, const fs::path& run_dir, const scene::Scene& sc
       if (column_of[static_cast<std::size_t>(m)] == 0)
         throw ReportError(csv.where_header() + "no column " + names[static_cast<std::size_t>(m)] +
                           "; allowed: time_s, then " + what);
-    walk = [file, column_of, &frames](const std::function<void(std::span<const double>)>& visit) {
-      NumericCsv table(file);
+    walk = [source, column_of, &frames](const std::function<void(std::span<const double>)>& visit) {
+      const std::unique_ptr<NumericTable> table = source.open();
       std::vector<double> theta(anatomy::kMuscleCount);
-      sample_at_frames(table, frames.times, [&](std::span<const double> record) {
+      sample_at_frames(*table, frames.times, [&](std::span<const double> record) {
         for (std::size_t m = 0; m < theta.size(); ++m) theta[m] = record[column_of[m]];
         visit(theta);
       });
     };
-    out["source"] = "muscles.csv";
+    out["source"] = source.label();
     out["quantity"] = "engine theta (the body receives muscle_gain x theta one neural step later)";
   } else if (!scene.neural.enabled) {
     walk = [&scene, &frames](const std::function<void(std::span<const double>)>& visit) {
@@ -531,9 +609,10 @@ json muscle_data(PageData& page, const fs::path& run_dir, const scene::Scene& sc
 }
 
 json neuron_data(PageData& page, const fs::path& run_dir, const Frames& frames) {
-  const fs::path file = run_dir / "neurons.csv";
-  if (!fs::exists(file)) return nullptr;
-  NumericCsv csv(file);
+  const TableSource source{run_dir, "neurons"};
+  if (!source.exists()) return nullptr;
+  const std::unique_ptr<NumericTable> table = source.open();
+  const NumericTable& csv = *table;
   // A circuit with every neuron ablated still runs; its page has no neuron panel.
   if (csv.header().size() == 1 && csv.header()[0] == "time_s") return nullptr;
   const std::vector<std::string> all = channel_names(csv, "_mV", "V (mV) of each neuron, as NAME_mV");
@@ -556,16 +635,16 @@ json neuron_data(PageData& page, const fs::path& run_dir, const Frames& frames) 
       class_of.push_back(c);
     }
   std::size_t records = 0;
-  const ChannelWalk walk = [file, order, &frames, &records](const std::function<void(std::span<const double>)>& visit) {
-    NumericCsv table(file);
+  const ChannelWalk walk = [source, order, &frames, &records](const std::function<void(std::span<const double>)>& visit) {
+    const std::unique_ptr<NumericTable> table = source.open();
     std::vector<double> values(order.size());
-    records = sample_at_frames(table, frames.times, [&](std::span<const double> record) {
+    records = sample_at_frames(*table, frames.times, [&](std::span<const double> record) {
       for (std::size_t i = 0; i < order.size(); ++i) values[i] = record[1 + order[i]];
       visit(values);
     });
   };
   json values = encode_channels(page, walk);
-  return {{"source", "neurons.csv"}, {"unit", "mV"}, {"names", names}, {"classes", class_of},
+  return {{"source", source.label()}, {"unit", "mV"}, {"names", names}, {"classes", class_of},
           {"records", records}, {"values", values}};
 }
 
@@ -573,17 +652,38 @@ json neuron_data(PageData& page, const fs::path& run_dir, const Frames& frames) 
 // stimulus's kind (a column `kind`, or `type` as lockworm run names it), then
 // any columns, kept as text. x_mm, y_mm, when present, place the source on the
 // plate.
-json stimulus_data(const fs::path& run_dir, double sim_seconds) {
-  const fs::path file = run_dir / "stimuli.csv";
-  json out = json::array();
-  if (!fs::exists(file)) return out;
+// The stimuli table as text fields: stimuli.csv, or the dataset /stimuli of
+// run.h5 (its cells as the CSV writes them; a record's "line" is its row).
+neural::CsvTable read_stimuli(const TableSource& source) {
+  if (!source.hdf5()) return neural::read_csv(source.run_dir / (source.name + ".csv"));
   try {
-    const neural::CsvTable table = neural::read_csv(file);
+    const run::Hdf5File file = run::Hdf5File::open(source.run_dir / kHdf5File);
+    run::Hdf5TableReader reader(file, source.name);
+    neural::CsvTable table;
+    table.source = reader.where();
+    for (const run::Column& c : reader.columns()) table.header.push_back(c.name);
+    neural::CsvRecord record;
+    while (reader.next_text(record.fields)) {
+      ++record.line;
+      table.records.push_back(record);
+    }
+    return table;
+  } catch (const run::OutputError& e) {
+    throw ReportError(e.what());
+  }
+}
+
+json stimulus_data(const fs::path& run_dir, double sim_seconds) {
+  const TableSource source{run_dir, "stimuli"};
+  json out = json::array();
+  if (!source.exists()) return out;
+  try {
+    const neural::CsvTable table = read_stimuli(source);
     const std::size_t time_column = table.columns({"time_s"})[0];
     const auto named = [&](std::string_view name) { return std::find(table.header.begin(), table.header.end(), name); };
     const auto kind_it = named("kind") != table.header.end() ? named("kind") : named("type");
     if (kind_it == table.header.end())
-      throw ReportError(file.string() + ":1: header has no column 'kind' (or 'type'); allowed: a header naming "
+      throw ReportError(table.source + ":1: header has no column 'kind' (or 'type'); allowed: a header naming "
                         "time_s and kind (or type), then any columns");
     const auto kind_column = static_cast<std::size_t>(kind_it - table.header.begin());
     for (const neural::CsvRecord& record : table.records) {
@@ -678,9 +778,9 @@ void render_report(const fs::path& run_dir, std::ostream& out) {
   }
   const physics::Model model = physics::Model::worm(scene.physics);
   const physics::Geometry& geometry = model.geometry();
-  const fs::path trajectory = run_dir / "trajectory.csv";
+  const TableSource trajectory{run_dir, "trajectory"};
   const Frames frames = read_trajectory(trajectory, model.node_count(), summary, [](std::span<const double>) {});
-  // Each walk reads trajectory.csv again and hands on the kept rows.
+  // Each walk reads the trajectory again and hands on the kept rows.
   const auto walk_positions = [&](const KeptRow& kept) {
     read_trajectory(trajectory, model.node_count(), summary, kept);
   };

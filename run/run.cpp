@@ -9,6 +9,7 @@
 #include "engine/factory.hpp"
 #include "run/atomic_file.hpp"
 #include "run/checkpoint.hpp"
+#include "run/hdf5.hpp"
 #include "run/rig.hpp"
 #include "run/writer.hpp"
 #include "bridge/closed_loop.hpp"
@@ -42,18 +43,22 @@ void check_output_dir(const fs::path& dir) {
 // exactly, and read back at the end; the file is removed before the folder
 // becomes DIR.
 constexpr const char* kMidlines = ".midlines.f64";
+// With run.format "hdf5" the tables are datasets of this one file instead.
+constexpr const char* kHdf5File = "run.h5";
 
-std::vector<std::string> trajectory_columns(int nodes) {
-  std::vector<std::string> c{"time_s"};
+const Column kTime{"time_s", "s"};
+
+std::vector<Column> trajectory_columns(int nodes) {
+  std::vector<Column> c{kTime};
   for (int i = 0; i < nodes; ++i)
-    for (const char* axis : {"_x_m", "_y_m", "_z_m"}) c.push_back("n" + std::to_string(i) + axis);
+    for (const char* axis : {"_x_m", "_y_m", "_z_m"}) c.push_back({"n" + std::to_string(i) + axis, "m"});
   return c;
 }
 
-std::vector<std::string> midline_columns(std::size_t points) {
-  std::vector<std::string> c{"time_s"};
+std::vector<Column> midline_columns(std::size_t points) {
+  std::vector<Column> c{kTime};
   for (std::size_t i = 0; i < points; ++i)
-    for (const char* axis : {"_x_m", "_y_m"}) c.push_back("p" + std::to_string(i) + axis);
+    for (const char* axis : {"_x_m", "_y_m"}) c.push_back({"p" + std::to_string(i) + axis, "m"});
   return c;
 }
 
@@ -94,18 +99,25 @@ class SceneRun {
     ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
     summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
     active_.assign(scene.stimuli.size(), 0);
-    outputs_.push_back({"trajectory.csv", TableFormat::csv, trajectory_columns(model_.node_count())});
+    add_table("trajectory", trajectory_columns(model_.node_count()));
     midline_points_ = analysis::midline(model_, state_).points.size();
-    outputs_.push_back({kMidlines, TableFormat::f64, midline_columns(midline_points_)});
+    outputs_.push_back({"midlines", kMidlines, false, TableFormat::f64, midline_columns(midline_points_)});
     if (has_stimuli())
-      outputs_.push_back({"stimuli.csv", TableFormat::csv,
-                          {"time_s", "stimulus", "kind", "event", "position", "force_uN", "x_mm", "y_mm"}});
+      add_table("stimuli", {kTime,
+                            {"stimulus", "", ColumnType::integer},
+                            {"kind", "", ColumnType::text},
+                            {"event", "", ColumnType::text},
+                            {"position", ""},
+                            {"force_uN", "uN"},
+                            {"x_mm", "mm"},
+                            {"y_mm", "mm"}});
     if (rig_) {
-      std::vector<std::string> neurons{"time_s"}, muscles{"time_s"};
-      for (const neural::Neuron& n : rig_->circuit.network.neurons) neurons.push_back(n.name + "_mV");
-      for (const std::string& m : anatomy::muscle_names()) muscles.push_back(m);
-      outputs_.push_back({"neurons.csv", TableFormat::csv, neurons});
-      outputs_.push_back({"muscles.csv", TableFormat::csv, muscles});
+      std::vector<Column> neurons{kTime}, muscles{kTime};
+      for (const neural::Neuron& n : rig_->circuit.network.neurons) neurons.push_back({n.name + "_mV", "mV"});
+      // theta is the engine's activation, 0..theta_max, without a unit.
+      for (const std::string& m : anatomy::muscle_names()) muscles.push_back({m, ""});
+      add_table("neurons", neurons);
+      add_table("muscles", muscles);
     }
     row_.resize(std::max({2 * midline_points_, static_cast<std::size_t>(anatomy::kMuscleCount),
                           rig_ ? rig_->circuit.network.neurons.size() : 0}));
@@ -115,7 +127,14 @@ class SceneRun {
   // state's row.
   void start(const fs::path& dir) {
     dir_ = dir;
-    for (Output& o : outputs_) o.writer = create_table(o.format, dir / o.file, o.columns);
+    if (hdf5()) {
+      h5_ = std::make_unique<Hdf5File>(Hdf5File::create(dir / kHdf5File));
+      // What the datasets came from, in the file itself.
+      h5_->set_attribute("scene", scene_.resolved.dump(2));
+    }
+    for (Output& o : outputs_)
+      o.writer = o.in_hdf5 ? h5_->create_table(o.name, o.columns)
+                           : create_table(o.format, dir / o.file, column_names(o.columns));
     record_frame();
   }
 
@@ -160,9 +179,9 @@ class SceneRun {
       }
       const int neurons = rig_->backend->neuron_count();
       for (int i = 0; i < neurons; ++i) row_[static_cast<std::size_t>(i)] = rig_->backend->potential_mV(i);
-      table("neurons.csv").append(t, std::span(row_).first(static_cast<std::size_t>(neurons)));
+      table("neurons").append(t, std::span(row_).first(static_cast<std::size_t>(neurons)));
       for (int m = 0; m < anatomy::kMuscleCount; ++m) row_[static_cast<std::size_t>(m)] = rig_->backend->theta(m);
-      table("muscles.csv").append(t, std::span(row_).first(anatomy::kMuscleCount));
+      table("muscles").append(t, std::span(row_).first(anatomy::kMuscleCount));
     } else {
       state_.theta = physics::sine_theta(scene_.driver, state_.time);
       stepper_.step(state_);
@@ -270,7 +289,8 @@ class SceneRun {
         check_table(dir_ / o.file, at.back());
       }
       for (std::size_t i = 0; i < outputs_.size(); ++i)
-        outputs_[i].writer = reopen_table(outputs_[i].format, dir_ / outputs_[i].file, outputs_[i].columns, at[i]);
+        outputs_[i].writer =
+            reopen_table(outputs_[i].format, dir_ / outputs_[i].file, column_names(outputs_[i].columns), at[i]);
     } catch (const OutputError& e) {
       throw CheckpointError(what + ": " + e.what());
     }
@@ -283,6 +303,10 @@ class SceneRun {
     for (Output& o : outputs_) {
       o.writer->flush();
       o.writer.reset();
+    }
+    if (h5_) {
+      h5_->close();
+      h5_.reset();
     }
     // The analyses walk the midlines on disk, so memory stays flat however
     // long the run; the file is not an output and goes once they are done.
@@ -323,8 +347,10 @@ class SceneRun {
     j["unconverged_contact_steps"] = summary.unconverged_contact_steps;
     j["worst_contact_residual"] = summary.worst_contact_residual;
     j["mean_linear_iterations"] = summary.mean_linear_iterations;
-    j["trajectory"] = {{"file", "trajectory.csv"}, {"every_steps", scene_.run.trajectory_every},
-                       {"columns", "time_s then x, y, z (m) of every node"}};
+    j["format"] = scene_.run.format;
+    j["trajectory"] = where("trajectory");
+    j["trajectory"]["every_steps"] = scene_.run.trajectory_every;
+    j["trajectory"]["columns"] = "time_s then x, y, z (m) of every node";
     if (rig_) {
       j["backend"] = summary.backend;
       j["circuit"] = summary.circuit;
@@ -337,13 +363,17 @@ class SceneRun {
       j["saturations"] = summary.saturations;
       j["neuron_count"] = rig_->circuit.network.neurons.size();
       j["ablated"] = nd.ablate;
-      j["neurons"] = {{"file", "neurons.csv"},
-                      {"columns", "time_s (the step's sample time) then V (mV) of every neuron"}};
-      j["muscles"] = {{"file", "muscles.csv"},
-                      {"columns", "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives "
-                                  "muscle_gain x theta one neural step later"}};
+      j["neurons"] = where("neurons");
+      j["neurons"]["columns"] = "time_s (the step's sample time) then V (mV) of every neuron";
+      j["muscles"] = where("muscles");
+      j["muscles"]["columns"] =
+          "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives muscle_gain x theta one "
+          "neural step later";
     }
-    if (has_stimuli()) j["stimuli"] = {{"file", "stimuli.csv"}, {"responses", responses(frames)}};
+    if (has_stimuli()) {
+      j["stimuli"] = where("stimuli");
+      j["stimuli"]["responses"] = responses(frames);
+    }
     write_wcon(dir / "trajectory.wcon", frames, scene_.source);
     j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
     fs::remove(dir_ / kMidlines);
@@ -355,18 +385,35 @@ class SceneRun {
 
  private:
   bool has_stimuli() const { return !scene_.stimuli.empty(); }
+  bool hdf5() const { return scene_.run.format == "hdf5"; }
 
   struct Output {
-    std::string file;  // in the staging folder
+    std::string name;  // the table: trajectory, neurons, ...
+    std::string file;  // in the staging folder (run.h5 for a dataset of it)
+    bool in_hdf5;      // the dataset /name of run.h5, not a file of its own
     TableFormat format;
-    std::vector<std::string> columns;
+    std::vector<Column> columns;
     std::unique_ptr<TableWriter> writer = nullptr;
   };
 
-  TableWriter& table(std::string_view file) {
+  // A table users read: NAME.csv, or the dataset /NAME of run.h5.
+  void add_table(const std::string& name, std::vector<Column> columns) {
+    if (hdf5())
+      outputs_.push_back({name, kHdf5File, true, TableFormat::csv, std::move(columns)});
+    else
+      outputs_.push_back({name, name + ".csv", false, TableFormat::csv, std::move(columns)});
+  }
+
+  // Where summary.json says a table is.
+  nlohmann::json where(const std::string& name) const {
+    if (hdf5()) return {{"file", kHdf5File}, {"dataset", "/" + name}};
+    return {{"file", name + ".csv"}};
+  }
+
+  TableWriter& table(std::string_view name) {
     for (Output& o : outputs_)
-      if (o.file == file) return *o.writer;
-    throw std::logic_error("no output " + std::string(file));
+      if (o.name == name) return *o.writer;
+    throw std::logic_error("no output " + std::string(name));
   }
 
   // A recorded frame: the trajectory row and the midline.
@@ -394,7 +441,7 @@ class SceneRun {
       const stimuli::Stimulus::LogColumns c = s.log_columns();
       const Cell row[] = {t,           static_cast<std::int64_t>(i), label,        on ? "on" : "off",
                           cell(c.position), cell(c.force_uN),       cell(c.x_mm), cell(c.y_mm)};
-      table("stimuli.csv").append(row);
+      table("stimuli").append(row);
     }
   }
 
@@ -442,6 +489,7 @@ class SceneRun {
   std::int64_t ticks_ = 0;
   std::int64_t tick_ = 0;
   std::vector<Output> outputs_;  // trajectory, midlines first
+  std::unique_ptr<Hdf5File> h5_;  // run.h5, with run.format "hdf5"
   fs::path dir_;
   std::size_t midline_points_ = 0;
   std::vector<double> row_;  // one row of values, reused
@@ -460,6 +508,13 @@ std::string run_backend(const Scene& scene, const RunOptions& options) {
     throw SceneError("--trace: " + scene.source + " has no neural engine (driver.type is sine)");
   if (!options.trace_fst.empty() && options.checkpoint_every > 0.0)
     throw SceneError("--trace: cannot be combined with --checkpoint-every (a waveform cannot be resumed)");
+  // Resuming would cut each dataset back to its checkpoint, but a run killed
+  // while HDF5 holds metadata in memory can leave run.h5 unreadable, and a
+  // cut-back file is not byte-identical to an uninterrupted one.
+  if (scene.run.format == "hdf5" && options.checkpoint_every > 0.0)
+    throw SceneError("--checkpoint-every: " + scene.source +
+                     " sets run.format \"hdf5\", which cannot be checkpointed (run.h5 cannot be resumed); allowed: "
+                     "run.format \"csv\" with checkpoints, or hdf5 without");
   if (!(options.checkpoint_every >= 0.0) || !std::isfinite(options.checkpoint_every))
     throw SceneError("--checkpoint-every: must be a positive number of simulated seconds");
   if (nd.engine_formats && !options.backend.empty())

@@ -221,6 +221,7 @@ Scene parse_scene(const json& document, const std::string& name) {
     scene.run.duration = r.number("duration_s", scene.run.duration, 1e-6, 1e5, "1e-6..1e5 s");
     scene.run.seed = r.integer("seed", scene.run.seed, 0, 2147483647);
     scene.run.trajectory_every = r.integer("trajectory_every", scene.run.trajectory_every, 1, 1000000);
+    scene.run.format = r.choice("format", scene.run.format, {"csv", "hdf5"});
     if (scene.neural.enabled) {
       const auto per_neural = static_cast<int>(std::llround(scene.neural.neural_dt / p.dt));
       if (scene.run.trajectory_every % per_neural != 0)

@@ -28,6 +28,7 @@ struct RunSettings {
   double duration = 4.0;      // s of simulated time
   int trajectory_every = 10;  // record every n-th physics step
   int seed = 0;               // of the neurons' noise, the only random numbers a run uses
+  std::string format = "csv";  // of the tables: csv (a file each) or hdf5 (one run.h5)
 };
 
 // driver.type "neural": a circuit on a neural backend, in closed loop.

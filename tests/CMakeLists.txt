@@ -53,6 +53,16 @@ lockworm_test(test_stimuli SOURCES scene/test_stimuli.cpp scene/test_settings.cp
 # A stimulus kind in its own file: the plate vibration.
 lockworm_test(test_vibration SOURCES stimuli/test_vibration.cpp LIBS lockworm_bridge lockworm_scene LABELS unit)
 lockworm_test(test_checkpoint SOURCES run/test_checkpoint.cpp LIBS lockworm_run LABELS unit)
+# run.format "hdf5": run.h5 against the CSV of the same scene, its attributes,
+# its bytes from two runs, the errors (unit); and read back with Debian's
+# h5py (h5py_check.py, Debian's /usr/bin/python3: python3-h5py is a Debian
+# package for that interpreter only).
+lockworm_test(test_hdf5 SOURCES run/test_hdf5.cpp LIBS lockworm_run lockworm_neural LABELS unit)
+find_program(LOCKWORM_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH
+             DOC "Debian's Python, which has python3-h5py and python3-numpy (scripts/install-deps.sh)")
+add_test(NAME hdf5_h5py COMMAND ${LOCKWORM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run/h5py_check.py
+                                $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli/neural-touch-control.json)
+set_tests_properties(hdf5_h5py PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77)
 lockworm_test(test_obstacle_scene SOURCES scene/test_obstacle_scene.cpp LIBS lockworm_run LABELS unit)
 lockworm_test(test_network_file SOURCES scene/test_network_file.cpp LIBS lockworm_scene LABELS unit)
 target_compile_definitions(test_network_file PRIVATE LOCKWORM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/scene")

@@ -88,6 +88,24 @@ check "--set is recorded in the resolved scene" "grep -q '\"trajectory_every\": 
 check "a bad --set value exits non-zero" "[ $? -ne 0 ]"
 check "its message names the key and the setting" "grep -qF 'worm.rings: 7 is out of range' '$work/stderr' && grep -qF -- '--set worm.rings=7' '$work/stderr'"
 check "a bad --set value leaves no output folder" "[ ! -e '$work/set-bad' ] && [ ! -e '$work/set-bad.partial' ]"
+# run.format: hdf5 writes run.h5 in place of the CSV tables, the report from
+# it; an unknown format names the key and the choices; checkpoints are
+# refused before anything is written; a full disk leaves nothing.
+"$bin" run "$data/neural-short.json" --out "$work/h5" -q --set run.format=hdf5
+check "run.format=hdf5 writes run.h5, the summary, the report and no CSV table" \
+  "[ \$? -eq 0 ] && [ -s '$work/h5/run.h5' ] && [ -s '$work/h5/report.html' ] && [ -s '$work/h5/summary.json' ] && ! ls '$work/h5/'*.csv >/dev/null 2>&1"
+"$bin" report "$work/h5" >/dev/null
+check "lockworm report rebuilds the page from run.h5" "[ \$? -eq 0 ] && grep -qF 'run.h5:/neurons' '$work/h5/report.html'"
+"$bin" check "$data/neural-short.json" --set run.format=netcdf 2>"$work/stderr"
+check "an unknown run.format names the key and the allowed values" \
+  "[ \$? -eq 2 ] && grep -qF \"run.format: 'netcdf' is not allowed; allowed: csv, hdf5\" '$work/stderr'"
+"$bin" run "$data/neural-short.json" --out "$work/h5-cp" -q --set run.format=hdf5 --checkpoint-every 0.01 2>"$work/stderr"
+check "run.format hdf5 with --checkpoint-every is refused, leaving nothing" \
+  "[ \$? -eq 2 ] && grep -qF 'cannot be checkpointed' '$work/stderr' && [ ! -e '$work/h5-cp' ] && [ ! -e '$work/h5-cp.checkpoint' ] && [ ! -e '$work/h5-cp.checkpoint-outputs' ]"
+(ulimit -f 16; exec "$bin" run "$data/neural-short.json" --out "$work/h5-full" -q --set run.format=hdf5) 2>"$work/stderr"
+rc=$?
+check "a full disk stops an hdf5 run with an error naming run.h5 and leaves nothing" \
+  "[ $rc -eq 1 ] && grep -qF 'h5-full.partial/run.h5' '$work/stderr' && grep -qF 'write failed' '$work/stderr' && [ ! -e '$work/h5-full' ] && [ ! -e '$work/h5-full.partial' ]"
 "$bin" check "$data/short-crawl.json" --set worm.rings 2>"$work/stderr"
 check "a --set without = is an error naming it" "[ $? -ne 0 ] && grep -qF -- \"--set 'worm.rings'\" '$work/stderr'"
 

@@ -411,6 +411,51 @@ TEST_F(Report, LongerRunsAreDecimatedToTheKeptRecords) {
   EXPECT_NEAR(positions[per_frame * 10] - positions[0], 1e-6 * static_cast<double>(expected[10]), step);
 }
 
+// run.format "hdf5": the same scene with its tables in run.h5 gives a page
+// with the same data as from the CSV tables, to within the CSV's 9 digits
+// and one quantisation step.
+TEST_F(Report, AnHdf5RunGivesTheCsvRunsPage) {
+  const auto neural = lockworm::scene::parse_scene(json::parse(R"({"worm": {"rings": 13, "lying_on": "left"},
+      "driver": {"type": "neural", "circuit": "motor-circuit", "backend": "hls"},
+      "run": {"duration_s": 0.05, "trajectory_every": 10, "format": "hdf5"}})"),
+                                                    "neural.json");
+  const fs::path h5_run = root / "neural-h5";
+  lockworm::run::run_scene(neural, h5_run);
+  ASSERT_TRUE(fs::exists(h5_run / "run.h5"));
+  ASSERT_FALSE(fs::exists(h5_run / "neurons.csv"));
+  const json h5 = embedded_data(lockworm::report::render_report(h5_run));
+  const json csv = embedded_data(read_text(neural_run / "report.html"));
+  EXPECT_EQ(h5["frames"]["count"], csv["frames"]["count"]);
+  EXPECT_EQ(h5["neurons"]["names"], csv["neurons"]["names"]);
+  EXPECT_EQ(h5["neurons"]["records"], csv["neurons"]["records"]);
+  EXPECT_EQ(h5["neurons"]["source"], "run.h5:/neurons");
+  EXPECT_EQ(h5["muscles"]["source"], "run.h5:/muscles");
+  const auto near = [](const std::vector<double>& a, const std::vector<double>& b, double tolerance) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::abs(a[i] - b[i]) > tolerance) return false;
+    return true;
+  };
+  const auto step = [](const json& values) {
+    return (values["max"].get<double>() - values["min"].get<double>()) / 65535.0;
+  };
+  EXPECT_TRUE(near(decode_float64(h5["frames"]["time_s"]), decode_float64(csv["frames"]["time_s"]), 1e-9));
+  for (const char* panel : {"neurons", "muscles"}) {
+    const json& a = h5[panel]["values"];
+    const json& b = csv[panel]["values"];
+    EXPECT_TRUE(near(decode_uint16(a), decode_uint16(b), step(a) + step(b) + 1e-9 * std::abs(b["max"].get<double>())))
+        << panel;
+  }
+  const auto a = decode_positions(h5["frames"]["positions"]), b = decode_positions(csv["frames"]["positions"]);
+  // An axis spans about a body length: a step is about 15 nm.
+  EXPECT_TRUE(near(a, b, 1e-7)) << "positions within a few quantisation steps";
+  // A run.h5 that is not an HDF5 file is named.
+  const fs::path broken = copy_of(h5_run, "neural-h5-broken");
+  write_text(broken / "run.h5", "not hdf5\n");
+  const std::string message = report_error(broken);
+  EXPECT_NE(message.find("run.h5: not an HDF5 file"), std::string::npos) << message;
+}
+
 TEST_F(Report, MissingFilesAreNamed) {
   for (const std::string file : {"summary.json", "scene.resolved.json", "trajectory.csv"}) {
     const fs::path dir = copy_of(sine_run, "missing");
