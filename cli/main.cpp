@@ -116,8 +116,9 @@ void print_result(const lockworm::run::RunSummary& s, const std::string& out_dir
             << s.realtime_factor << "): distance " << 1e3 * s.gait.distance_m << " mm, speed "
             << 1e3 * s.gait.speed_m_per_s << " mm/s, frequency " << s.gait.frequency_hz << " Hz, wavelength "
             << s.gait.wavelength_body_lengths << " body lengths\n"
-            << "results: " << out_dir << "/summary.json, " << out_dir << "/trajectory.csv, " << out_dir
-            << "/report.html\n";
+            << "results: " << out_dir << "/summary.json, " << out_dir
+            << (std::filesystem::exists(std::filesystem::path(out_dir) / "run.h5") ? "/run.h5, " : "/trajectory.csv, ")
+            << out_dir << "/report.html\n";
   // The process's high-water mark (Linux reports it in KiB): the whole run,
   // outputs held in memory until the end included.
   rusage usage{};
