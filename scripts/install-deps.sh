@@ -12,6 +12,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
   clang libclang-rt-14-dev
+  libhdf5-dev python3-h5py python3-numpy
 )
 # The browser report's page is bundled with npm packages (web/), so node and
 # npm are needed. A machine that already has npm (nodesource's nodejs bundles
