@@ -53,6 +53,19 @@ class FileTable : public TableWriter {
   std::uint64_t rows_;
 };
 
+// A text cell as RFC 4180 has it: quoted, with its quotes doubled, only
+// when it holds a comma, a quote or a line break (an error message, a JSON
+// list in a sweep table), so every other cell is written as it is.
+void write_text(std::ostream& out, std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) {
+    out << text;
+    return;
+  }
+  out << '"';
+  for (const char c : text) out << (c == '"' ? "\"\"" : std::string_view(&c, 1));
+  out << '"';
+}
+
 class CsvTable final : public FileTable {
  public:
   CsvTable(const fs::path& file, const std::vector<std::string>& columns, const WriterPosition* at)
@@ -68,7 +81,9 @@ class CsvTable final : public FileTable {
       if (c > 0) out << ',';
       std::visit(
           [&](const auto& v) {
-            if constexpr (!std::is_same_v<std::decay_t<decltype(v)>, std::monostate>) out << v;
+            using T = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, std::string_view>) write_text(out, v);
+            else if constexpr (!std::is_same_v<T, std::monostate>) out << v;
           },
           row[c]);
     }

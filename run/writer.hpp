@@ -49,7 +49,7 @@ class TableWriter {
 };
 
 enum class TableFormat {
-  csv,  // header line of column names; numbers with 9 significant digits
+  csv,  // header line of column names; numbers with 9 significant digits; texts quoted (RFC 4180) when they must be
   f64,  // no header; one record of columns.size() native float64 per row (exact)
 };
 
