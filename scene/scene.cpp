@@ -286,7 +286,7 @@ void apply_setting(json& document, const std::string& assignment) {
 
 json read_scene_document(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw SceneError(file.string() + ": cannot open the scene file");
+  if (!in) throw SceneError(file.string() + ": cannot be opened");
   try {
     return json::parse(in);
   } catch (const json::exception& e) {

@@ -90,6 +90,9 @@ Scene load_scene(const std::filesystem::path& file);
 // naming it.
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& settings);
 void apply_setting(nlohmann::json& document, const std::string& assignment);
+// The JSON document of a scene file (or a sweep file, sweep/): a SceneError
+// naming the file when it cannot be opened or is not JSON.
+nlohmann::json read_scene_document(const std::filesystem::path& file);
 // name is used in error messages in place of a file name.
 Scene parse_scene(const nlohmann::json& document, const std::string& name);
 
