@@ -5,6 +5,7 @@
 //                [--checkpoint-every T] [--status-log FILE [--status-every S]]
 //   lockworm resume DIR.checkpoint [--out DIR] [--quiet] [--checkpoint-every T]
 //   lockworm check SCENE.json [--explain] [--duration S] [--set key.path=value ...]
+//   lockworm sweep SWEEP.json --out DIR [--jobs N] [--keep all|summary] [--quiet]   (also under mpirun)
 //   lockworm --version
 //   lockworm report DIR        (rebuilds DIR/report.html from the run's files)
 //   lockworm bench tradeoffs [--quick] [--scene F] [--duration S] [--csv F] [--svg F] [--md F]
@@ -33,6 +34,7 @@
 #include "physics/model.hpp"
 #include "report/report.hpp"
 #include "study/bench_command.hpp"
+#include "sweep/sweep.hpp"
 
 namespace {
 
@@ -219,6 +221,23 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"motor-circuit", "connectome"}) | CLI::ExistingFile);
   network->add_option("--out", network_out, "Output file (default: standard output)");
 
+  std::string sweep_file;
+  int sweep_jobs = 0;
+  std::string sweep_keep = "all";
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run a scene many times (a grid or a list of overrides, times seeds) and tabulate every run's summary");
+  sweep->add_option("sweep", sweep_file, "Sweep file (JSON, see docs/sweep.md)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--out", out_dir,
+                    "Output folder: runs/<id>/ per run, sweep.csv (created; an earlier sweep's folder is resumed)")
+      ->required();
+  sweep->add_option("-j,--jobs", sweep_jobs, "Runs at once (default: the cores available; 1 per rank under mpirun)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--keep", sweep_keep,
+                    "What a finished run's folder keeps: all (what lockworm run writes) or summary (summary.json and "
+                    "scene.resolved.json)")
+      ->check(CLI::IsMember({"all", "summary"}));
+  sweep->add_flag("-q,--quiet", quiet, "No line per finished run");
+
   const auto bench = lockworm::study::add_bench_command(app);  // study/bench_command.cpp
 
   CLI11_PARSE(app, argc, argv);
@@ -280,6 +299,25 @@ int main(int argc, char** argv) {
       lockworm::report::write_report(report_dir, std::filesystem::path(report_dir) / "report.html");
       std::cout << "report: " << (std::filesystem::path(report_dir) / "report.html").string() << '\n';
       return 0;
+    }
+    if (*sweep) {
+      const lockworm::sweep::Sweep plan = lockworm::sweep::load_sweep(sweep_file);
+      lockworm::sweep::SweepOptions o;
+      o.out_dir = out_dir;
+      o.program = std::filesystem::read_symlink("/proc/self/exe");  // each run is this program's `lockworm run`
+      o.jobs = sweep_jobs;
+      o.keep_summary_only = sweep_keep == "summary";
+      stop_on_signals();
+      o.stop_requested = [] { return stop_signal != 0; };
+      if (!quiet) o.on_progress = [](const std::string& line) { std::cout << line << std::endl; };
+      const auto r = lockworm::sweep::run_sweep(plan, o);
+      if (r.rank == 0)
+        std::cout << "sweep: " << r.runs << " runs: " << r.ran << " run now, " << r.resumed
+                  << " finished before (skipped), " << r.failed << " failed"
+                  << (r.ranks > 1 ? ", on " + std::to_string(r.ranks) + " ranks" : "") << ": " << out_dir
+                  << "/sweep.csv\n";
+      if (r.interrupted) return 128 + (stop_signal != 0 ? stop_signal : SIGTERM);
+      return r.failed > 0 ? 1 : 0;
     }
     lockworm::run::RunOptions options;
     options.checkpoint_every = checkpoint_every;

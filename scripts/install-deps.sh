@@ -11,6 +11,7 @@ packages=(
   verilator iverilog yosys nextpnr-ice40 fpga-icestorm python3
   chromium
   clang libclang-rt-14-dev
+  libopenmpi-dev openmpi-bin
 )
 # The browser report's page is bundled with npm packages (web/), so node and
 # npm are needed. A machine that already has npm (nodesource's nodejs bundles

@@ -22,6 +22,14 @@ lockworm_test(test_crawl     SOURCES physics/test_crawl.cpp     LIBS lockworm_an
 # The command-line program end to end (also under the sanitizers).
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(cli PROPERTIES LABELS "unit")
+# lockworm sweep against single runs (docs/sweep.md): a grid of a short
+# scene, resuming, failed runs, bad sweep files (about 10 s); and the same
+# sweep under mpirun -n 2 giving the local pool's table (skipped only
+# without mpirun).
+add_test(NAME sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_test.sh $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(sweep PROPERTIES LABELS "unit")
+add_test(NAME sweep_mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi_test.sh $<TARGET_FILE:lockworm> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(sweep_mpi PROPERTIES LABELS "system" SKIP_RETURN_CODE 77)
 
 # The neural engine: formats, RTL vs HLS equivalence, dynamics, the
 # connectome (the real one on both engines is a system test: ~30 s).
