@@ -142,6 +142,7 @@ class Pool {
               o.error = "not run: the sweep was stopped";
               continue;
             }
+            ++started_;
             start_and_wait(sweep_.runs[queue[k]], o, pid, stopping);
             report(sweep_.runs[queue[k]], o);
           }
@@ -162,6 +163,7 @@ class Pool {
   }
 
   bool interrupted() const { return interrupted_; }
+  int started() const { return started_; }
 
  private:
   void start_and_wait(const SweepRun& run, Outcome& o, std::atomic<pid_t>& pid, const std::atomic<bool>& stopping) {
@@ -229,6 +231,7 @@ class Pool {
   std::vector<Outcome>& outcomes_;
   std::mutex mutex_;
   bool interrupted_ = false;
+  std::atomic<int> started_{0};  // processes started (a stopped sweep starts fewer than it queued)
 };
 
 // Rank 0: the tables and the resolved sweep, from every run's outcome.
@@ -322,7 +325,7 @@ SweepResult run_sweep(const Sweep& sweep, const SweepOptions& options) {
   json mine = json::array();
   for (std::size_t i = static_cast<std::size_t>(world.rank()); i < sweep.runs.size(); i += static_cast<std::size_t>(world.size()))
     mine.push_back({{"index", i}, {"outcome", to_json(outcomes[i])}});
-  const std::vector<std::string> gathered = world.gather(json{{"ran", queue.size()}, {"interrupted", pool.interrupted()}, {"outcomes", mine}}.dump());
+  const std::vector<std::string> gathered = world.gather(json{{"ran", pool.started()}, {"interrupted", pool.interrupted()}, {"outcomes", mine}}.dump());
   // Every rank ends with the same counts (and exit code); -1 says rank 0
   // could not write the tables, so that no rank waits for it forever.
   long long ran = 0, failed = 0, resumed = 0, interrupted = 0;

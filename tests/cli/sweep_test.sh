@@ -90,6 +90,19 @@ check "failed runs leave no run folder" "[ ! -e '$work/f/runs/0001' ] && [ ! -e 
 check "--keep summary keeps summary.json and scene.resolved.json only" \
   "[ \"\$(ls '$work/k/runs/0000' | tr '\n' ' ')\" = 'scene.resolved.json summary.json ' ]"
 
+# SIGTERM: the runs under way are stopped, no more start, the table says
+# so, the exit code is the signal's; nothing half-written is left.
+printf '{"scene": "%s", "duration_s": 3, "seeds": 4}' "$data/neural-short.json" >"$work/long.json"
+"$bin" sweep "$work/long.json" --out "$work/t" --jobs 2 >"$work/stdout" 2>&1 &
+sweep_pid=$!
+sleep 1
+kill -TERM $sweep_pid
+wait $sweep_pid
+check "a stopped sweep exits 128 + SIGTERM" "[ $? -eq 143 ]"
+check "its table records the stopped runs and those never started" \
+  "[ \$(grep -c ',failed,lockworm: SIGTERM: stopped' '$work/t/sweep.csv') -eq 2 ] && [ \$(grep -c ',failed,not run: the sweep was stopped' '$work/t/sweep.csv') -eq 2 ]"
+check "and leaves no run folder, finished or staged" "[ -z \"\$(ls '$work/t/runs')\" ] && grep -qF '4 runs: 2 run now' '$work/stdout'"
+
 # Bad sweep files: an error naming the file, the key and what is allowed;
 # nothing run, no output folder.
 expect_bad() {  # name, sweep JSON, text the message must contain
