@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iomanip>
 #include <mutex>
+#include <sched.h>
 #include <spawn.h>
 #include <sstream>
 #include <sys/wait.h>
@@ -114,6 +115,14 @@ std::string host_name() {
   char name[256] = {};
   gethostname(name, sizeof name - 1);
   return name;
+}
+
+// The cores this process may run on (taskset, a container's CPU set), not
+// all the machine has.
+int available_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 // The runs this process does, in run order, and the pool that does them:
@@ -316,7 +325,7 @@ SweepResult run_sweep(const Sweep& sweep, const SweepOptions& options) {
     queue.push_back(i);
   }
   int jobs = options.jobs;
-  if (jobs <= 0) jobs = world.size() > 1 ? 1 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (jobs <= 0) jobs = world.size() > 1 ? 1 : available_cores();
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(queue.size(), 1))));
   Pool pool(sweep, options, outcomes);
   pool.run(queue, jobs, world.rank(), host);
