@@ -71,6 +71,7 @@ add_subdirectory(scene)
 add_subdirectory(run)
 add_subdirectory(report)
 add_subdirectory(study)
+add_subdirectory(sweep)
 add_subdirectory(cli)
 # The Python module loads into an uninstrumented interpreter, which an
 # ASan-built shared object cannot run in: none in the sanitize tree.

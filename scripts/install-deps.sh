@@ -12,7 +12,8 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   chromium
   clang libclang-rt-14-dev
-  libhdf5-dev python3-h5py python3-numpy
+  libhdf5-dev python3-h5py
+  libopenmpi-dev openmpi-bin
 )
 # The browser report's page is bundled with npm packages (web/), so node and
 # npm are needed. A machine that already has npm (nodesource's nodejs bundles
