@@ -2,7 +2,7 @@
 # sharing the runs across mpirun's ranks, the aggregated table.
 add_library(lockworm_sweep STATIC sweep_file.cpp sweep.cpp table.cpp world.cpp)
 target_include_directories(lockworm_sweep PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lockworm_sweep PUBLIC lockworm_scene PRIVATE lockworm_run lockworm_warnings)
+target_link_libraries(lockworm_sweep PUBLIC lockworm_scene PRIVATE lockworm_run lockworm_tables lockworm_warnings)
 # Open MPI (Debian's libopenmpi-dev) when found: under mpirun the runs are
 # shared across the ranks. Without it a sweep runs on this machine only.
 # The C API from C++ (the project has no C language): MPI's deprecated C++

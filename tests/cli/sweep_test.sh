@@ -51,6 +51,28 @@ check "the values make different runs" "! cmp -s '$work/s/runs/0000/muscles.csv'
 check "the timing is apart: a wall time per run" "[ \$(grep -c ',false,0,' '$work/s/sweep-timing.csv') -eq 8 ]"
 check "no log is kept for runs that printed nothing" "[ -z \"\$(ls '$work/s/logs')\" ]"
 
+# The HDF5 copy of the table, read back with Debian's h5py: the same columns
+# and, cell by cell, the same values (numbers exactly, texts as they are).
+cat >"$work/h5check.py" <<'PY'
+import csv, math, sys
+import h5py
+rows = list(csv.reader(open(sys.argv[1])))
+with h5py.File(sys.argv[2], "r") as f:
+    d = f["sweep"]
+    columns = [c.decode() if isinstance(c, bytes) else c for c in d.attrs["columns"]]
+    assert columns == rows[0], (columns, rows[0])
+    assert d.shape == (len(rows) - 1,), d.shape
+    for r, row in zip(d, rows[1:]):
+        for name, text, value in zip(columns, row, r):
+            if isinstance(value, bytes):
+                assert value.decode() == text, (name, value, text)
+            elif text == "":
+                assert math.isnan(value), (name, value)
+            else:
+                assert float(text) == value, (name, text, value)
+PY
+check "sweep.h5 holds sweep.csv's table (h5py)" "/usr/bin/python3 '$work/h5check.py' '$work/s/sweep.csv' '$work/s/sweep.h5'"
+
 # Resuming: the same sweep skips every finished run; a deleted run is the
 # only one run again; the table stays byte for byte.
 cp "$work/s/sweep.csv" "$work/first.csv"
