@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "neural/csv.hpp"
@@ -25,8 +27,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Per process: ctest runs each test of a suite in a process of its own,
+// two at a time, and every Hdf5Run process makes the suite's runs.
 fs::path temp(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("lockworm-hdf5-" + name);
+  const fs::path p =
+      fs::path(::testing::TempDir()) / ("lockworm-hdf5-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::remove_all(p.string() + ".partial");
   return p;
