@@ -2,17 +2,11 @@
 
 namespace lockworm::analysis {
 
-namespace {
-
-// Centroid travel from one frame to the next along the earlier frame's body
-// axis (tail -> head positive).
 double axial_travel(const MidlineFrame& from, const MidlineFrame& to) {
   const Eigen::Vector2d centre = wire_centroid(from.points);
   const Eigen::Vector2d axis = from.points.front() - centre;
   return axis.norm() > 0.0 ? (wire_centroid(to.points) - centre).dot(axis.normalized()) : 0.0;
 }
-
-}  // namespace
 
 // A walk's frames may be gone once it moves on (a record read back from
 // disk), so the previous frame is kept as a copy.

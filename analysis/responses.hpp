@@ -9,6 +9,10 @@
 
 namespace lockworm::analysis {
 
+// Centroid travel from one frame to the next along the earlier frame's body
+// axis, centroid to nose (tail -> head positive).
+double axial_travel(const MidlineFrame& from, const MidlineFrame& to);
+
 // Mean speed of the centroid along the body axis (tail -> head positive)
 // over [from, to]: forward crawling is positive, reversing negative. 0 when
 // the record holds fewer than two frames there.

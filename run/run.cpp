@@ -17,6 +17,7 @@
 #include "scene/scene_model.hpp"
 #include "run/wcon.hpp"
 #include "scene/network_file.hpp"
+#include "analysis/behaviour.hpp"
 #include "analysis/responses.hpp"
 #include "physics/forces.hpp"
 #include "physics/integrator.hpp"
@@ -382,6 +383,7 @@ class SceneRun {
           "time_s then engine theta (0..theta_max) of the 95 muscles; the body receives muscle_gain x theta one "
           "neural step later";
     }
+    j["behaviour"] = behaviour_json(analysis::score_behaviour(frames));
     if (has_stimuli()) {
       j["stimuli"] = where("stimuli");
       j["stimuli"]["responses"] = responses(frames);
@@ -455,6 +457,35 @@ class SceneRun {
                           cell(c.position), cell(c.force_uN),       cell(c.x_mm), cell(c.y_mm)};
       table("stimuli").append(row);
     }
+  }
+
+  // Reversals, turns and the heading over time, as a tracker scores them
+  // (analysis/behaviour.hpp).
+  static nlohmann::json behaviour_json(const analysis::Behaviour& b) {
+    nlohmann::json reversals = nlohmann::json::array(), turns = nlohmann::json::array();
+    for (const analysis::Reversal& r : b.reversals)
+      reversals.push_back({{"start_s", r.start_s},
+                           {"end_s", r.end_s},
+                           {"duration_s", r.end_s - r.start_s},
+                           {"distance_mm", 1e3 * r.distance_m},
+                           {"ended", r.ended}});
+    for (const analysis::Turn& t : b.turns)
+      turns.push_back({{"start_s", t.start_s},
+                       {"end_s", t.end_s},
+                       {"kind", analysis::to_string(t.kind)},
+                       {"angle_deg", t.angle_deg}});
+    nlohmann::json time = nlohmann::json::array(), deg = nlohmann::json::array();
+    for (const analysis::HeadingSample& h : b.heading) {
+      time.push_back(h.time_s);
+      deg.push_back(h.heading_deg);
+    }
+    return {{"reversals", reversals},
+            {"turns", turns},
+            {"heading", {{"every_s", analysis::BehaviourOptions{}.heading_every_s},
+                         {"columns", "time_s and heading_deg: the body's direction, posterior half to anterior "
+                                     "half, counterclockwise from +x, unwrapped"},
+                         {"time_s", time},
+                         {"heading_deg", deg}}}};
   }
 
   // What each stimulus did, measured on the recorded midlines (the nose is

@@ -13,6 +13,7 @@ lockworm_test(test_springs   SOURCES physics/test_springs.cpp   LIBS lockworm_ph
 lockworm_test(test_fem       SOURCES physics/test_fem.cpp       LIBS lockworm_physics LABELS unit)
 lockworm_test(test_contact   SOURCES physics/test_contact.cpp   LIBS lockworm_physics LABELS unit)
 lockworm_test(test_gait      SOURCES analysis/test_gait.cpp     LIBS lockworm_analysis LABELS unit)
+lockworm_test(test_behaviour SOURCES analysis/test_behaviour.cpp LIBS lockworm_analysis LABELS unit)
 lockworm_test(test_body      SOURCES physics/test_body.cpp      LIBS lockworm_physics LABELS unit)
 lockworm_test(test_dynamics  SOURCES physics/test_dynamics.cpp  LIBS lockworm_physics LABELS unit)
 lockworm_test(test_drag      SOURCES physics/test_drag.cpp      LIBS lockworm_physics LABELS unit)

@@ -273,6 +273,14 @@ async function testStimuli(browser, runDir) {
   rmSync(dir, { recursive: true, force: true });
   cpSync(runDir, dir, { recursive: true });
   writeFileSync(join(dir, 'stimuli.csv'), 'time_s,kind,x_mm,y_mm\n0.25,touch,0.3,0.1\n0.75,odour,-0.4,-0.2\n');
+  // The behaviour the summary scored is drawn as bands over the same axis.
+  const summary = JSON.parse(readFileSync(join(dir, 'summary.json'), 'utf8'));
+  summary.behaviour = {
+    reversals: [{ start_s: 0.2, end_s: 0.6, duration_s: 0.4, distance_mm: 0.05, ended: true }],
+    turns: [{ start_s: 0.7, end_s: 0.8, kind: 'omega', angle_deg: 120 }],
+    heading: { every_s: 0.5, time_s: [0, 0.5, 1], heading_deg: [0, 45, 90] },
+  };
+  writeFileSync(join(dir, 'summary.json'), JSON.stringify(summary));
   execFileSync(options.lockworm, ['report', dir], { stdio: 'inherit' });
   console.log(`-- stimuli: ${join(dir, 'report.html')}`);
   const { page, problems } = await openReport(browser, join(dir, 'report.html'));
@@ -285,8 +293,25 @@ async function testStimuli(browser, runDir) {
         return (m.getBoundingClientRect().left - track.left) / track.width;
       }),
       table: document.querySelectorAll('.stimulus-panel tr').length,
+      bands: [...document.querySelectorAll('.behaviour-band')].map((b) => {
+        const r = b.getBoundingClientRect();
+        return { kind: b.className, from: (r.left - overlay.left) / overlay.width, to: (r.right - overlay.left) / overlay.width, title: b.title };
+      }),
+      headingInk: (() => {
+        const c = document.querySelector('.panel-heading canvas');
+        if (!c) return -1;
+        const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+        let ink = 0;
+        for (let i = 3; i < d.length; i += 4) if (d[i] > 0) ink += 1;
+        return ink;
+      })(),
     };
   });
+  check('stimuli: the reversal and the turn of summary.json are bands over their times',
+    marks.bands.length === 2 && marks.bands[0].kind.includes('behaviour-reversal') && Math.abs(marks.bands[0].from - 0.2) < 0.01 &&
+      Math.abs(marks.bands[0].to - 0.6) < 0.01 && marks.bands[1].kind.includes('behaviour-turn') && marks.bands[1].title.includes('omega'),
+    JSON.stringify(marks.bands));
+  check('stimuli: the heading of summary.json is drawn in its own panel', marks.headingInk > 100, `${marks.headingInk} drawn pixels`);
   check('stimuli: two marks on the time axis at 0.25 s and 0.75 s of 1 s',
     marks.axis.length === 2 && Math.abs(marks.axis[0] - 0.25) < 0.01 && Math.abs(marks.axis[1] - 0.75) < 0.01,
     marks.axis.map((x) => x.toFixed(3)).join(', '));

@@ -78,6 +78,29 @@ TEST(SensoryExperiments, TapSlowsAForwardCrawl) {
   EXPECT_LT(r["speed_during_mm_per_s"].get<double>(), 0.7 * r["speed_before_mm_per_s"].get<double>());
 }
 
+// The summary scores the reversal a held touch of the head evokes
+// (scenes/touch-anterior.json: 2 uN from 4 to 7 s): one reversal, starting
+// at the reversal latency the stimulus response measures, over a second
+// long (measured: 4.12 to 5.49 s, after which the worm barely moves until
+// the touch ends) and ended by forward crawling before the run ends at 8 s.
+TEST(SensoryExperiments, ATouchEvokedReversalIsScoredInTheSummary) {
+  const fs::path out = fs::path(::testing::TempDir()) / "lockworm-sense-scored";
+  const nlohmann::json summary = run(scene_file("touch-anterior.json"), "touch-anterior", out);
+  fs::remove_all(out);
+  const nlohmann::json& reversals = summary["behaviour"]["reversals"];
+  std::printf("reversals: %s\n", reversals.dump().c_str());
+  ASSERT_EQ(reversals.size(), 1U);
+  const nlohmann::json& r = reversals[0];
+  const double latency = summary["stimuli"]["responses"][0]["reversal_latency_s"].get<double>();
+  EXPECT_NEAR(r["start_s"].get<double>(), 4.0 + latency, 0.011);
+  EXPECT_GT(r["end_s"].get<double>(), r["start_s"].get<double>() + 1.0);
+  EXPECT_LT(r["end_s"].get<double>(), 8.0);
+  EXPECT_TRUE(r["ended"].get<bool>());
+  EXPECT_GT(r["distance_mm"].get<double>(), 0.05);
+  EXPECT_TRUE(summary["behaviour"]["turns"].empty());
+  EXPECT_EQ(summary["behaviour"]["heading"]["time_s"].size(), 17U);  // 0, 0.5, ..., 8 s
+}
+
 std::vector<std::vector<double>> read_rows(const fs::path& file, std::vector<std::string>* header = nullptr) {
   std::ifstream in(file);
   std::string line;

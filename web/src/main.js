@@ -6,6 +6,7 @@ import { loadReport, locate } from './data.js';
 import { WormView } from './view3d.js';
 import {
   AbsentPanel,
+  HeadingPanel,
   KymographPanel,
   MusclePanel,
   NeuronPanel,
@@ -89,6 +90,7 @@ class Report {
 
     this.stack = new TimeStack(page, r, (t) => this.seek(t));
     this.stack.add(new KymographPanel(r));
+    this.stack.add(new HeadingPanel(r));
     this.stack.add(
       r.muscles
         ? new MusclePanel(r)

@@ -89,6 +89,23 @@ function legend(table, low, high, caption) {
 }
 
 // The stack of time panels with the shared axis, cursor and stimulus marks.
+// The reversals and turns of a run's summary (absent in older runs), as
+// timeline bands.
+export function behaviourEvents(summary) {
+  const b = summary?.behaviour;
+  if (!b) return [];
+  const events = [];
+  for (const r of b.reversals || []) {
+    events.push({ kind: 'reversal', start: r.start_s, end: r.end_s,
+      label: `reversal ${formatNumber(r.start_s)}–${formatNumber(r.end_s)} s, ${formatNumber(r.distance_mm)} mm back` });
+  }
+  for (const t of b.turns || []) {
+    events.push({ kind: 'turn', start: t.start_s, end: t.end_s,
+      label: `${t.kind} turn ${formatNumber(t.start_s)}–${formatNumber(t.end_s)} s, ${formatNumber(t.angle_deg)}°` });
+  }
+  return events;
+}
+
 export class TimeStack {
   constructor(container, report, seek) {
     this.report = report;
@@ -111,6 +128,15 @@ export class TimeStack {
       mark.dataset.time = String(s.time);
       mark.title = `${s.label} at ${formatNumber(s.time)} s`;
       this.overlay.appendChild(mark);
+    }
+    // Behaviour the run scored (summary.json behaviour): each reversal and
+    // turn as a band over its time.
+    for (const e of behaviourEvents(report.summary)) {
+      const band = element('div', `behaviour-band behaviour-${e.kind}`);
+      band.dataset.start = String(e.start);
+      band.dataset.end = String(e.end);
+      band.title = e.label;
+      this.overlay.appendChild(band);
     }
     this.root.appendChild(this.overlay);
     this.cursorPixel = -1;
@@ -144,6 +170,11 @@ export class TimeStack {
     for (const p of this.panels) p.draw();
     this.drawAxis();
     for (const mark of this.overlay.querySelectorAll('.stimulus-mark')) mark.style.left = `${this.xOf(Number(mark.dataset.time))}px`;
+    for (const band of this.overlay.querySelectorAll('.behaviour-band')) {
+      const left = this.xOf(Number(band.dataset.start));
+      band.style.left = `${left}px`;
+      band.style.width = `${Math.max(2, this.xOf(Number(band.dataset.end)) - left)}px`;
+    }
     this.cursorPixel = -1;
     this.setTime(this.time ?? this.report.start);
   }
@@ -320,6 +351,56 @@ export class KymographPanel extends TimePanel {
     const k = this.report.kymograph.values[at.frame * rings + at.row];
     const t = this.report.frames.times[at.frame];
     this.showTooltip(event, `ring ${at.row + 1} of ${rings}, t = ${formatNumber(t)} s: \u03ba\u00b7L = ${formatNumber(k)}`);
+  }
+}
+
+// The body's heading over time (summary.json behaviour.heading), unwrapped
+// degrees: a turn is a step, a loop a ramp of 360.
+export class HeadingPanel extends TimePanel {
+  constructor(report) {
+    super('heading', 'Heading');
+    const h = report.summary?.behaviour?.heading;
+    this.times = h?.time_s || [];
+    this.degrees = h?.heading_deg || [];
+    this.note.textContent = this.times.length
+      ? 'The body\u2019s direction (posterior half to anterior half), degrees counterclockwise from +x, unwrapped.'
+      : 'No heading in this run\u2019s summary.json (written by lockworm before the behaviour scoring).';
+  }
+
+  draw() {
+    const height = 80;
+    const g = this.context(height);
+    if (this.degrees.length < 2) return;
+    let lo = Math.min(...this.degrees);
+    let hi = Math.max(...this.degrees);
+    if (hi - lo < 10) {
+      lo -= 5;
+      hi += 5;
+    }
+    const y = (d) => 6 + (1 - (d - lo) / (hi - lo)) * (height - 12);
+    g.strokeStyle = '#8fb8ff';
+    g.lineWidth = 1.5;
+    g.beginPath();
+    this.times.forEach((t, i) => {
+      const x = GUTTER + this.stack.xOf(t);
+      if (i === 0) g.moveTo(x, y(this.degrees[i]));
+      else g.lineTo(x, y(this.degrees[i]));
+    });
+    g.stroke();
+    g.fillStyle = '#c9d1dc';
+    g.font = '11px system-ui, sans-serif';
+    g.textAlign = 'right';
+    g.fillText(`${formatNumber(hi)}\u00b0`, GUTTER - 8, 12);
+    g.fillText(`${formatNumber(lo)}\u00b0`, GUTTER - 8, height - 4);
+  }
+
+  hover(event) {
+    if (this.times.length === 0) return;
+    const x = event.clientX - this.canvas.getBoundingClientRect().left - GUTTER;
+    const t = this.stack.timeAt(x);
+    let i = 0;
+    while (i + 1 < this.times.length && this.times[i + 1] <= t) i += 1;
+    this.showTooltip(event, `t = ${formatNumber(this.times[i])} s: heading ${formatNumber(this.degrees[i])}\u00b0`);
   }
 }
 
