@@ -59,10 +59,11 @@ struct SenseKind {
 };
 
 const SenseKind kSenses[] = {
+    // Gentle touch as far as the touch neurons' habituation lets it through.
     {Sense::gentle_touch_anterior, &neural::SenseGains::touch_mV_per_uN,
-     [](const Exposure& e, const Adaptation&) { return e.gentle_anterior_uN; }},
+     [](const Exposure& e, const Adaptation& a) { return e.gentle_anterior_uN * a.touch_anterior; }},
     {Sense::gentle_touch_posterior, &neural::SenseGains::touch_mV_per_uN,
-     [](const Exposure& e, const Adaptation&) { return e.gentle_posterior_uN; }},
+     [](const Exposure& e, const Adaptation& a) { return e.gentle_posterior_uN * a.touch_posterior; }},
     {Sense::harsh_touch_anterior, &neural::SenseGains::harsh_touch_mV_per_uN,
      [](const Exposure& e, const Adaptation&) { return e.harsh_anterior_uN; }},
     {Sense::harsh_touch_posterior, &neural::SenseGains::harsh_touch_mV_per_uN,
@@ -98,13 +99,27 @@ double SensoryEncoder::gain(Sense sense) const { return params_.senses.*kind_of(
 SenseLevels SensoryEncoder::sense(const Exposure& e, double dt) {
   const double temperature = e.temperature_C.value_or(0.0);
   if (!adaptation_.started) {  // no step change at the first sample
-    adaptation_ = {e.attractant_mM, temperature, true};
+    adaptation_.attractant_mM = e.attractant_mM;
+    adaptation_.temperature_C = temperature;
+    adaptation_.started = true;
   }
   SenseLevels levels{};
   for (const SenseKind& k : kSenses) level(levels, k.sense) = k.level(e, adaptation_);
   const double lag = std::min(1.0, dt / params_.senses.adaptation_tau_s);
   adaptation_.attractant_mM += lag * (e.attractant_mM - adaptation_.attractant_mM);
   adaptation_.temperature_C += lag * (temperature - adaptation_.temperature_C);
+  // Habituation: a decrement as each touch ends, so that a touch is felt
+  // with one level throughout and the next one weaker; recovery at every
+  // sample.
+  const neural::SenseGains& g = params_.senses;
+  const double recover = std::min(1.0, dt / g.touch_recovery_tau_s);
+  const auto habituate = [&](double force, double& response, bool& touched) {
+    if (force <= 0.0 && touched) response *= 1.0 - g.touch_habituation;
+    touched = force > 0.0;
+    response += recover * (1.0 - response);
+  };
+  habituate(e.gentle_anterior_uN, adaptation_.touch_anterior, adaptation_.touched_anterior);
+  habituate(e.gentle_posterior_uN, adaptation_.touch_posterior, adaptation_.touched_posterior);
   return levels;
 }
 

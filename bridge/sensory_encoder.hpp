@@ -32,10 +32,17 @@ inline double level(const SenseLevels& l, neural::Sense s) { return l[static_cas
 // from a level that follows the stimulus with a first-order lag (tau
 // `adaptation_tau_s`), i.e. its rate of change over about tau, the temporal
 // comparison behind the pirouette strategy and thermotaxis.
+// The gentle touch neurons' habituation: the fraction of their full
+// response they give (1 unhabituated), and whether they were being touched
+// at the last sample (a touch ends at a sample without force after one with).
 struct Adaptation {
   double attractant_mM = 0.0;  // ASE's adapted level
   double temperature_C = 0.0;  // AFD's
   bool started = false;        // set at the first sample: no step change then
+  double touch_anterior = 1.0;   // ALM, AVM
+  double touch_posterior = 1.0;  // PLM, PVM
+  bool touched_anterior = false;
+  bool touched_posterior = false;
 };
 
 class SensoryEncoder {

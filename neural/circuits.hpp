@@ -87,6 +87,14 @@ struct SenseGains {
   // ASE's and AFD's adapted levels follow the concentration and the
   // temperature with this lag, so they signal the change over about tau.
   double adaptation_tau_s = 1.0;
+  // Habituation of the gentle touch neurons (ALM, AVM; PLM, PVM): every
+  // touch, as it ends, leaves their response to the next one smaller by this
+  // fraction, and the response recovers towards full with
+  // touch_recovery_tau_s. Repeated taps then habituate, faster at short
+  // intervals than at long ones (Rankin et al. 1990); tuned
+  // (docs/navigation.md).
+  double touch_habituation = 0.2;
+  double touch_recovery_tau_s = 60.0;
 };
 
 struct SensoryNeuron {

@@ -17,7 +17,7 @@ constexpr const char* kFormat = "lockworm-checkpoint";
 // stimuli's state by scene index and the encoder's adaptation by name.
 // 4: the contact solve's complementarity residual, in the body state and the
 // run's summary.
-constexpr int kVersion = 4;
+constexpr int kVersion = 5;  // 5: the touch neurons' habituation
 
 nlohmann::json vec(const physics::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -88,7 +88,11 @@ nlohmann::json to_json(const bridge::LoopSnapshot& l) {
           {"adaptation",
            {{"attractant_mM", l.adaptation.attractant_mM},
             {"temperature_C", l.adaptation.temperature_C},
-            {"started", l.adaptation.started}}},
+            {"started", l.adaptation.started},
+            {"touch_anterior", l.adaptation.touch_anterior},
+            {"touch_posterior", l.adaptation.touch_posterior},
+            {"touched_anterior", l.adaptation.touched_anterior},
+            {"touched_posterior", l.adaptation.touched_posterior}}},
           {"impulses", impulses}};
 }
 
@@ -98,8 +102,10 @@ bridge::LoopSnapshot loop_from_json(const nlohmann::json& j) {
   l.next = vec_from(j.at("next"));
   l.steps = j.at("steps").get<std::int64_t>();
   const nlohmann::json& a = j.at("adaptation");
-  l.adaptation = {a.at("attractant_mM").get<double>(), a.at("temperature_C").get<double>(),
-                  a.at("started").get<bool>()};
+  l.adaptation = {a.at("attractant_mM").get<double>(),    a.at("temperature_C").get<double>(),
+                  a.at("started").get<bool>(),           a.at("touch_anterior").get<double>(),
+                  a.at("touch_posterior").get<double>(), a.at("touched_anterior").get<bool>(),
+                  a.at("touched_posterior").get<bool>()};
   for (const nlohmann::json& p : j.at("impulses")) l.impulses.emplace_back(p.at(0).get<int>(), p.at(1).get<double>());
   return l;
 }

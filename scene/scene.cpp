@@ -152,6 +152,10 @@ Scene parse_scene(const json& document, const std::string& name) {
             g.number("repellent_mV_per_mM", nd.senses.repellent_mV_per_mM, 0.0, 1e7, "0..1e7 mV/mM");
         nd.senses.warmth_mV_per_K = g.number("warmth_mV_per_K", nd.senses.warmth_mV_per_K, 0.0, 1e4, "0..1e4 mV/K");
         nd.senses.adaptation_tau_s = g.number("adaptation_tau_s", nd.senses.adaptation_tau_s, 1e-3, 1e3, "1e-3..1e3 s");
+        nd.senses.touch_habituation =
+            g.number("touch_habituation", nd.senses.touch_habituation, 0.0, 1.0, "0..1 (fraction lost per touch)");
+        nd.senses.touch_recovery_tau_s =
+            g.number("touch_recovery_tau_s", nd.senses.touch_recovery_tau_s, 1e-3, 1e5, "1e-3..1e5 s");
         g.finish();
       }
       nd.fpga_clock_hz = 1e6 * d.number("fpga_clock_mhz", 1e-6 * nd.fpga_clock_hz, 0.1, 1000.0, "0.1..1000 MHz");

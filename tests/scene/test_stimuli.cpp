@@ -271,6 +271,47 @@ void expect_scene_error(const char* text, const std::string& fragment) {
   EXPECT_NE(what.find(fragment), std::string::npos) << what;
 }
 
+// Taps every `period_s` for 0.2 s: the level at each onset against the
+// closed form of the habituation: recovery towards 1 with tau, a decrement
+// h as each tap ends, recovery again until the next onset,
+// and the ordering Rankin et al. 1990 found: shorter intervals habituate
+// further.
+std::vector<double> tap_onset_levels(double period_s, int taps, double force_uN) {
+  physics::ModelParams params = physics::preset_physiological();
+  params.body.rings = 13;
+  const physics::Model model = physics::Model::worm(params);
+  const Circuit circuit = neural::motor_circuit();
+  bridge::SensoryEncoder encoder(model, circuit, {});
+  const double dt = 1e-3;
+  const auto period = static_cast<int>(std::lround(period_s / dt));
+  std::vector<double> onsets;
+  for (int k = 0; k < taps * period; ++k) {
+    stimuli::Exposure e;
+    if (k % period < 200) e.gentle_anterior_uN = force_uN;
+    const bridge::SenseLevels l = encoder.sense(e, dt);
+    if (k % period == 0) onsets.push_back(bridge::level(l, neural::Sense::gentle_touch_anterior));
+    if (k % period == 199) {  // a touch is felt at one level throughout (recovering by < 0.4 %)
+      EXPECT_NEAR(bridge::level(l, neural::Sense::gentle_touch_anterior), onsets.back(), 4e-3 * force_uN);
+      EXPECT_EQ(bridge::level(l, neural::Sense::gentle_touch_posterior), 0.0);
+    }
+  }
+  return onsets;
+}
+
+TEST(Senses, RepeatedTapsHabituateAndRecoverWithTheirTimeConstant) {
+  const neural::SenseGains g;
+  for (const double period : {2.0, 10.0}) {
+    const std::vector<double> levels = tap_onset_levels(period, 6, 2.0);
+    double r = 1.0;
+    for (std::size_t n = 0; n < levels.size(); ++n) {
+      EXPECT_NEAR(levels[n], 2.0 * r, 1e-5) << "tap " << n << " every " << period << " s";
+      const auto recovered = [&](double from, double s) { return 1.0 - (1.0 - from) * std::exp(-s / g.touch_recovery_tau_s); };
+      r = recovered((1.0 - g.touch_habituation) * recovered(r, 0.2), period - 0.2);
+    }
+  }
+  EXPECT_LT(tap_onset_levels(2.0, 6, 2.0).back(), tap_onset_levels(10.0, 6, 2.0).back());
+}
+
 TEST(Scene, ChemicalAndTemperatureStimuliParse) {
   const scene::Scene s = scene::parse_scene(nlohmann::json::parse(R"({
       "driver": {"type": "neural", "senses": {"attractant_mV_per_mM": 50}},
