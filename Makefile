@@ -1,6 +1,6 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo install soak test sanitize fuzz fuzz-build bench stability tradeoffs gait clean
+.PHONY: all deps build demo install soak test sanitize fuzz fuzz-build bench stability tradeoffs gait chemotaxis clean
 
 # The main job: the motor circuit of real neurons on the RTL engine, in closed
 # loop with the body (about 7 s).
@@ -78,6 +78,13 @@ tradeoffs: build
 # and docs/gait.svg (about a minute; docs/locomotion.md).
 gait: build
 	build/bin/lockworm bench gait --csv docs/gait.csv --svg docs/gait.svg
+
+# The chemotaxis plate assay on hls, 10 worms of 60 s, intact and with the
+# attractant's sensing neurons ablated: rewrites docs/chemotaxis*.csv and
+# .svg (about 10 minutes; docs/navigation.md).
+chemotaxis: build
+	build/bin/lockworm bench chemotaxis --csv docs/chemotaxis.csv --svg docs/chemotaxis.svg
+	build/bin/lockworm bench chemotaxis --ablate ASEL,ASER --csv docs/chemotaxis-ablated.csv --svg docs/chemotaxis-ablated.svg
 
 clean:
 	rm -rf build

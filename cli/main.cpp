@@ -11,6 +11,7 @@
 //   lockworm bench tradeoffs [--quick] [--scene F] [--duration S] [--csv F] [--svg F] [--md F]
 //   lockworm bench gait [--scene F] [--viscosities V,V,...] [--duration S] [--backend B] [--csv F] [--svg F]
 //   lockworm bench speed [--duration S] [--backends B,B,...] [--scenes DIR]
+//   lockworm bench chemotaxis [--scene F] [--worms N] [--seed S] [--duration S] [--ablate A,B] [--csv F] [--svg F]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>

@@ -43,6 +43,23 @@ std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app) {
   c->speed->add_option("--scenes", s.scenes,
                        "Folder with crawl-neural.json and connectome.json (default scenes)");
   c->speed->add_flag("-q,--quiet", c->quiet, "No progress lines");
+
+  c->chemotaxis = c->bench->add_subcommand(
+      "chemotaxis", "Plate assay: N seeded worms from random headings; chemotaxis index, tracks; a CSV and an SVG");
+  ChemotaxisOptions& m = c->chemotaxis_options;
+  c->chemotaxis->add_option("--scene", m.scene, "Neural scene with one chemical source (default scenes/chemotaxis.json)");
+  c->chemotaxis->add_option("--worms", m.worms, "Worms, each its own run (default 10)")->check(CLI::Range(1, 10000));
+  c->chemotaxis->add_option("--seed", m.seed, "Seed of the headings and of each worm's run.seed (default 1)");
+  c->chemotaxis->add_option("--duration", m.duration, "Simulated seconds per worm (default 60)")->check(CLI::PositiveNumber);
+  c->chemotaxis->add_option("--radius", m.score_radius_mm, "Scoring radius around the source and the control, mm (default 1)")
+      ->check(CLI::PositiveNumber);
+  c->chemotaxis->add_option("--reach", m.reach_mm, "Distance of the nose to the source that counts as reaching it, mm (default 0.5)")
+      ->check(CLI::PositiveNumber);
+  c->chemotaxis->add_option("--backend", m.backend, "Neural backend (default hls)")->check(CLI::IsMember({"hls", "rtl", "float"}));
+  c->chemotaxis->add_option("--ablate", m.ablate, "Neurons or classes to remove in every worm, e.g. ASEL,ASER")->delimiter(',');
+  c->chemotaxis->add_option("--csv", m.csv, "Per-worm CSV (default chemotaxis.csv)");
+  c->chemotaxis->add_option("--svg", m.svg, "Picture of the tracks on the plate (default chemotaxis.svg)");
+  c->chemotaxis->add_flag("-q,--quiet", c->quiet, "No progress lines");
   return c;
 }
 
@@ -52,6 +69,14 @@ int run_bench_command(const BenchCommand& command) {
     SpeedOptions options = command.speed_options;
     if (!command.quiet) options.on_progress = progress;
     print_speed(std::cout, run_speed(options));
+    return 0;
+  }
+  if (*command.chemotaxis) {
+    ChemotaxisOptions options = command.chemotaxis_options;
+    if (!command.quiet) options.on_progress = progress;
+    const ChemotaxisResult r = run_chemotaxis(options);
+    std::cout << "chemotaxis: " << r.worms.size() << " worms, index " << r.index << ", reached the source "
+              << r.reached_fraction << "; " << options.csv.string() << ", " << options.svg.string() << '\n';
     return 0;
   }
   if (*command.gait) {

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 
+#include "study/chemotaxis.hpp"
 #include "study/gait.hpp"
 #include "study/speed.hpp"
 #include "study/tradeoffs.hpp"
@@ -18,13 +19,16 @@ struct BenchCommand {
   CLI::App* tradeoffs = nullptr;
   CLI::App* gait = nullptr;
   CLI::App* speed = nullptr;
+  CLI::App* chemotaxis = nullptr;
   StudyOptions options;
   GaitOptions gait_options;
   SpeedOptions speed_options;
+  ChemotaxisOptions chemotaxis_options;
   bool quiet = false;
 };
 
-// Adds `bench` with its `tradeoffs`, `gait` and `speed` subcommands to app.
+// Adds `bench` with its `tradeoffs`, `gait`, `speed` and `chemotaxis`
+// subcommands to app.
 std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app);
 // Runs it after parsing; returns the exit code. Errors are StudyError
 // (bad option, naming it) or the simulator's.
