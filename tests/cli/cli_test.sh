@@ -248,5 +248,12 @@ sed 's/"seed": 1/"seed": 2/' "$data/neural-noise.json" > "$work/neural-noise2.js
 check "the same seed gives identical neurons.csv" "cmp -s '$work/noise1/neurons.csv' '$work/noise1b/neurons.csv'"
 check "another seed gives other neurons.csv" "! cmp -s '$work/noise1/neurons.csv' '$work/noise2/neurons.csv'"
 
+# lockworm bench chemotaxis refuses bad options by name and writes nothing.
+"$bin" bench chemotaxis --worms 0 --csv "$work/ct.csv" --svg "$work/ct.svg" -q >/dev/null 2>"$work/stderr"
+check "bench chemotaxis --worms 0 exits non-zero and names --worms" "[ $? -ne 0 ] && grep -qF -- '--worms' '$work/stderr'"
+"$bin" bench chemotaxis --scene "$data/short-crawl.json" --csv "$work/ct.csv" --svg "$work/ct.svg" -q >/dev/null 2>"$work/stderr"
+check "bench chemotaxis on a scene without a chemical source names it" \
+  "[ $? -ne 0 ] && grep -qF -- 'short-crawl.json' '$work/stderr' && [ ! -e '$work/ct.csv' ] && [ ! -e '$work/ct.svg' ]"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
