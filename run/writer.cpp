@@ -1,5 +1,6 @@
 #include "run/writer.hpp"
 
+#include <charconv>
 #include <fstream>
 #include <iomanip>
 #include <system_error>
@@ -66,6 +67,16 @@ void write_text(std::ostream& out, std::string_view text) {
   out << '"';
 }
 
+// A number as the stream at precision 9 writes it (printf's %.9g: to_chars
+// in general format is specified as printf's), without the stream's
+// formatting machinery: a row of the connectome's 300 voltages is formatted
+// at every recorded step.
+void write_number(std::ofstream& out, double v) {
+  char buf[32];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
+  out.write(buf, r.ptr - buf);
+}
+
 class CsvTable final : public FileTable {
  public:
   CsvTable(const fs::path& file, const std::vector<std::string>& columns, const WriterPosition* at)
@@ -93,9 +104,12 @@ class CsvTable final : public FileTable {
   }
   void append(double first, std::span<const double> rest) override {
     std::ofstream& out = file_.out();
-    out << first;
-    for (const double v : rest) out << ',' << v;
-    out << '\n';
+    write_number(out, first);
+    for (const double v : rest) {
+      out.put(',');
+      write_number(out, v);
+    }
+    out.put('\n');
     file_.check();
     ++rows_;
   }
