@@ -1,6 +1,6 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo install soak test sanitize fuzz fuzz-build bench stability tradeoffs gait chemotaxis clean
+.PHONY: all deps build demo install soak test sanitize fuzz fuzz-build bench stability tradeoffs gait chemotaxis thermotaxis clean
 
 # The main job: the motor circuit of real neurons on the RTL engine, in closed
 # loop with the body (about 7 s).
@@ -85,6 +85,12 @@ gait: build
 chemotaxis: build
 	build/bin/lockworm bench chemotaxis --csv docs/chemotaxis.csv --svg docs/chemotaxis.svg
 	build/bin/lockworm bench chemotaxis --ablate ASEL,ASER --csv docs/chemotaxis-ablated.csv --svg docs/chemotaxis-ablated.svg
+
+# Its thermotaxis twin on scenes/thermotaxis.json, intact and without AFD:
+# docs/thermotaxis*.csv and .svg (about 10 minutes; docs/navigation.md).
+thermotaxis: build
+	build/bin/lockworm bench thermotaxis --csv docs/thermotaxis.csv --svg docs/thermotaxis.svg
+	build/bin/lockworm bench thermotaxis --ablate AFD --csv docs/thermotaxis-ablated.csv --svg docs/thermotaxis-ablated.svg
 
 clean:
 	rm -rf build

@@ -12,6 +12,7 @@
 //   lockworm bench gait [--scene F] [--viscosities V,V,...] [--duration S] [--backend B] [--csv F] [--svg F]
 //   lockworm bench speed [--duration S] [--backends B,B,...] [--scenes DIR]
 //   lockworm bench chemotaxis [--scene F] [--worms N] [--seed S] [--duration S] [--ablate A,B] [--csv F] [--svg F]
+//   lockworm bench thermotaxis [--scene F] [--worms N] [--seed S] [--duration S] [--band K] [--csv F] [--svg F]
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <csignal>

@@ -44,22 +44,32 @@ std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app) {
                        "Folder with crawl-neural.json and connectome.json (default scenes)");
   c->speed->add_flag("-q,--quiet", c->quiet, "No progress lines");
 
+  // The plate assays' shared options.
+  const auto plate = [&](CLI::App* app, PlateOptions& p, const char* scene_help, const char* file) {
+    app->add_option("--scene", p.scene, scene_help);
+    app->add_option("--worms", p.worms, "Worms, each its own run (default 10)")->check(CLI::Range(1, 10000));
+    app->add_option("--seed", p.seed, "Seed of the headings and of each worm's run.seed (default 1)");
+    app->add_option("--duration", p.duration, "Simulated seconds per worm (default 60)")->check(CLI::PositiveNumber);
+    app->add_option("--backend", p.backend, "Neural backend (default hls)")->check(CLI::IsMember({"hls", "rtl", "float"}));
+    app->add_option("--ablate", p.ablate, "Neurons or classes to remove in every worm, e.g. ASEL,ASER")->delimiter(',');
+    app->add_option("--csv", p.csv, std::string("Per-worm CSV (default ") + file + ".csv)");
+    app->add_option("--svg", p.svg, std::string("Picture of the tracks on the plate (default ") + file + ".svg)");
+    app->add_flag("-q,--quiet", c->quiet, "No progress lines");
+  };
   c->chemotaxis = c->bench->add_subcommand(
       "chemotaxis", "Plate assay: N seeded worms from random headings; chemotaxis index, tracks; a CSV and an SVG");
   ChemotaxisOptions& m = c->chemotaxis_options;
-  c->chemotaxis->add_option("--scene", m.scene, "Neural scene with one chemical source (default scenes/chemotaxis.json)");
-  c->chemotaxis->add_option("--worms", m.worms, "Worms, each its own run (default 10)")->check(CLI::Range(1, 10000));
-  c->chemotaxis->add_option("--seed", m.seed, "Seed of the headings and of each worm's run.seed (default 1)");
-  c->chemotaxis->add_option("--duration", m.duration, "Simulated seconds per worm (default 60)")->check(CLI::PositiveNumber);
+  plate(c->chemotaxis, m, "Neural scene with one chemical source (default scenes/chemotaxis.json)", "chemotaxis");
   c->chemotaxis->add_option("--radius", m.score_radius_mm, "Scoring radius around the source and the control, mm (default 1)")
       ->check(CLI::PositiveNumber);
   c->chemotaxis->add_option("--reach", m.reach_mm, "Distance of the nose to the source that counts as reaching it, mm (default 0.5)")
       ->check(CLI::PositiveNumber);
-  c->chemotaxis->add_option("--backend", m.backend, "Neural backend (default hls)")->check(CLI::IsMember({"hls", "rtl", "float"}));
-  c->chemotaxis->add_option("--ablate", m.ablate, "Neurons or classes to remove in every worm, e.g. ASEL,ASER")->delimiter(',');
-  c->chemotaxis->add_option("--csv", m.csv, "Per-worm CSV (default chemotaxis.csv)");
-  c->chemotaxis->add_option("--svg", m.svg, "Picture of the tracks on the plate (default chemotaxis.svg)");
-  c->chemotaxis->add_flag("-q,--quiet", c->quiet, "No progress lines");
+  c->thermotaxis = c->bench->add_subcommand(
+      "thermotaxis", "Plate assay on a temperature gradient: approach to and tracking of the cultivation isotherm");
+  ThermotaxisOptions& th = c->thermotaxis_options;
+  plate(c->thermotaxis, th, "Neural scene with a temperature field (default scenes/thermotaxis.json)", "thermotaxis");
+  c->thermotaxis->add_option("--band", th.band_K, "Within this of the cultivation temperature counts as at it, K (default 0.5)")
+      ->check(CLI::PositiveNumber);
   return c;
 }
 
@@ -77,6 +87,16 @@ int run_bench_command(const BenchCommand& command) {
     const ChemotaxisResult r = run_chemotaxis(options);
     std::cout << "chemotaxis: " << r.worms.size() << " worms, index " << r.index << ", reached the source "
               << r.reached_fraction << "; " << options.csv.string() << ", " << options.svg.string() << '\n';
+    return 0;
+  }
+  if (*command.thermotaxis) {
+    ThermotaxisOptions options = command.thermotaxis_options;
+    if (!command.quiet) options.on_progress = progress;
+    const ThermotaxisResult r = run_thermotaxis(options);
+    std::cout << "thermotaxis: " << r.worms.size() << " worms, |T - " << r.preferred_C << " C| from "
+              << r.mean_start_offset_K << " to " << r.mean_final_offset_K << " K, ended at it " << r.in_band_fraction
+              << ", tracking " << r.mean_tracking_fraction << "; " << options.csv.string() << ", "
+              << options.svg.string() << '\n';
     return 0;
   }
   if (*command.gait) {

@@ -10,6 +10,7 @@
 #include "study/chemotaxis.hpp"
 #include "study/gait.hpp"
 #include "study/speed.hpp"
+#include "study/thermotaxis.hpp"
 #include "study/tradeoffs.hpp"
 
 namespace lockworm::study {
@@ -20,15 +21,17 @@ struct BenchCommand {
   CLI::App* gait = nullptr;
   CLI::App* speed = nullptr;
   CLI::App* chemotaxis = nullptr;
+  CLI::App* thermotaxis = nullptr;
   StudyOptions options;
   GaitOptions gait_options;
   SpeedOptions speed_options;
   ChemotaxisOptions chemotaxis_options;
+  ThermotaxisOptions thermotaxis_options;
   bool quiet = false;
 };
 
-// Adds `bench` with its `tradeoffs`, `gait`, `speed` and `chemotaxis`
-// subcommands to app.
+// Adds `bench` with its `tradeoffs`, `gait`, `speed`, `chemotaxis` and
+// `thermotaxis` subcommands to app.
 std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app);
 // Runs it after parsing; returns the exit code. Errors are StudyError
 // (bad option, naming it) or the simulator's.

@@ -7,41 +7,33 @@
 // neither. Chemotaxis index CI = (near the source - near the control) / all
 // worms, as the issue states Bargmann's index. Each worm's nose track, the
 // fraction that reached the source and when, a CSV and an SVG of every track
-// on the plate. Nothing in the assay steers the worm: what it measures is
-// what the circuit does with what its sensory neurons sense.
+// on the plate (study/plate_assay.hpp has what the assays share).
 #pragma once
 
-#include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "study/plate_assay.hpp"
+
 namespace lockworm::study {
 
-struct ChemotaxisOptions {
-  std::filesystem::path scene = "scenes/chemotaxis.json";  // a neural scene with one chemical source
-  int worms = 10;
-  std::uint64_t seed = 1;              // headings and each worm's run.seed
-  double duration = 60.0;              // simulated s per worm
-  double score_radius_mm = 1.0;        // "near" the source or the control at the end
-  double reach_mm = 0.5;               // the nose within this of the source: reached
-  std::string backend = "hls";
-  std::vector<std::string> ablate;     // neurons or classes removed in every worm (driver.ablate)
-  std::filesystem::path csv = "chemotaxis.csv";
-  std::filesystem::path svg = "chemotaxis.svg";
-  std::function<void(const std::string&)> on_progress;  // one line per finished worm
+struct ChemotaxisOptions : PlateOptions {
+  ChemotaxisOptions() {
+    scene = "scenes/chemotaxis.json";  // a neural scene with one chemical source
+    csv = "chemotaxis.csv";
+    svg = "chemotaxis.svg";
+  }
+  double score_radius_mm = 1.0;  // "near" the source or the control at the end
+  double reach_mm = 0.5;         // the nose within this of the source: reached
 };
 
-struct ChemotaxisWorm {
-  int index = 0;
-  double heading_deg = 0.0;            // the start heading drawn from the seed
-  double final_distance_mm = 0.0;      // nose to source at the end
+struct ChemotaxisWorm : PlateTrack {
+  double final_distance_mm = 0.0;  // nose to source at the end
   double final_control_distance_mm = 0.0;
   double closest_distance_mm = 0.0;
-  std::optional<double> reached_s;     // first time the nose was within reach_mm of the source
-  int score = 0;                       // +1 near the source, -1 near the control, 0 neither
-  std::vector<double> t, x_mm, y_mm;   // the nose's track (from the run's WCON)
+  std::optional<double> reached_s;  // first time the nose was within reach_mm of the source
+  int score = 0;                    // +1 near the source, -1 near the control, 0 neither
 };
 
 struct ChemotaxisResult {
@@ -50,7 +42,7 @@ struct ChemotaxisResult {
   double control_mm[2] = {0.0, 0.0};
   double start_mm[2] = {0.0, 0.0};
   bool repellent = false;
-  double index = 0.0;                  // the chemotaxis index
+  double index = 0.0;  // the chemotaxis index
   double reached_fraction = 0.0;
 };
 

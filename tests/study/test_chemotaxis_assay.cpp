@@ -1,11 +1,13 @@
-// `lockworm bench chemotaxis`'s plate assay (study/chemotaxis.hpp), cut to
+// The plate assays (study/plate_assay.hpp). `lockworm bench chemotaxis`
+// (study/chemotaxis.hpp), cut to
 // three worms of 1.5 s: the index is the CSV's own scores counted as
 // Bargmann et al. 1993 count them, each score follows from the final
 // distances and the radius, the headings come from the seed alone (the
 // same seed gives the same bytes, another seed other headings), the SVG
 // draws one track per worm, and bad options are refused by name. The full
 // assay (10 worms, 60 s) is a benchmark; its figures are in
-// docs/navigation.md.
+// docs/navigation.md. `lockworm bench thermotaxis` likewise: its figures are
+// the track's own temperatures on the scene's gradient.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@
 #include <unistd.h>
 
 #include "study/chemotaxis.hpp"
+#include "study/thermotaxis.hpp"
 #include "study/tradeoffs.hpp"
 
 namespace lockworm::study {
@@ -111,6 +114,45 @@ TEST(ChemotaxisAssay, BadOptionsAreRefusedByName) {
   o.csv = scratch("no-such-folder") / "x.csv";
   EXPECT_NE(message(o).find("no-such-folder"), std::string::npos);
   EXPECT_FALSE(fs::exists(scratch("bad.svg")));
+}
+
+TEST(ThermotaxisAssay, ItsFiguresAreTheTracksTemperaturesOnTheGradient) {
+  ThermotaxisOptions o;
+  o.scene = fs::path(LOCKWORM_SCENES_DIR) / "thermotaxis.json";
+  o.worms = 2;
+  o.duration = 1.5;
+  o.csv = scratch("t.csv");
+  o.svg = scratch("t.svg");
+  const ThermotaxisResult r = run_thermotaxis(o);
+  ASSERT_EQ(r.worms.size(), 2u);
+  EXPECT_EQ(r.preferred_C, 20.0);
+  // scenes/thermotaxis.json: 18 C at the origin, 1 C per mm along +x.
+  const auto T = [](double x_mm) { return 18.0 + x_mm; };
+  double start = 0.0, end = 0.0;
+  for (const ThermotaxisWorm& w : r.worms) {
+    EXPECT_NEAR(w.start_C, T(w.x_mm.front()), 1e-9);
+    EXPECT_NEAR(w.final_C, T(w.x_mm.back()), 1e-9);
+    double closest = 1e300;
+    for (double x : w.x_mm) closest = std::min(closest, std::abs(T(x) - 20.0));
+    EXPECT_NEAR(w.closest_K, closest, 1e-9);
+    EXPECT_EQ(w.ended_in_band, std::abs(w.final_C - 20.0) <= o.band_K);
+    start += std::abs(w.start_C - 20.0) / 2.0;
+    end += std::abs(w.final_C - 20.0) / 2.0;
+  }
+  EXPECT_NEAR(r.mean_start_offset_K, start, 1e-9);
+  EXPECT_NEAR(r.mean_final_offset_K, end, 1e-9);
+  const std::string svg = slurp(o.svg);
+  EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos) << "the isotherm band is drawn";
+  fs::remove(o.csv), fs::remove(o.svg);
+
+  ThermotaxisOptions bad = o;
+  bad.scene = fs::path(LOCKWORM_SCENES_DIR) / "chemotaxis.json";
+  try {
+    run_thermotaxis(bad);
+    ADD_FAILURE() << "a scene without a temperature field was accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no temperature field"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
