@@ -87,6 +87,10 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
   if (!(options.command_pF > 0.0 && options.command_gap_nS >= 0.0 && options.command_gap_a_nS >= 0.0 &&
         options.vd_inhibition_nS >= 0.0))
     throw NetworkError("motor circuit: command_pF must be > 0 and the conductances >= 0");
+  if (!(options.command_chem_a_nS >= 0.0 && options.avd_tau_s > 0.0 && options.avd_tau_s <= 1.5 &&
+        options.avd_input_scale >= 0.0 && options.avd_ava_nS >= 0.0 && options.rim_pF > 0.0 &&
+        options.ava_rim_gap_nS >= 0.0 && options.rim_avb_nS >= 0.0))
+    throw NetworkError("motor circuit: avd_tau_s must be in (0, 1.5] s, rim_pF > 0 and the conductances >= 0");
   if (!(options.muscle_tau_s > 0.0 && options.muscle_tau_s <= 10.0))
     throw NetworkError("motor circuit: muscle_tau_s must be in (0, 10] s");
   Circuit c;
@@ -110,7 +114,8 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
 
   // Sensory neurons and their route to the command interneurons. At -45 mV
   // their output is ~0.1 %: an unstimulated worm's commands are unchanged.
-  const auto sensor = [&](const char* name, Sense sense, int excites, int inhibits, double nS) {
+  const auto sensor = [&](const char* name, Sense sense, int excites, int inhibits, double nS,
+                          double inhibit_nS = -1.0) {
     const int n = add(net, name, NeuronModel::graded);
     net.neurons[static_cast<std::size_t>(n)].rest_mV = -45.0;
     c.sensors.push_back({n, sense});
@@ -118,10 +123,49 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
     // with its size so that a touch moves AVA and AVB as much.
     const double g = nS * options.command_pF / 5.0;
     net.chemical.push_back({n, excites, SynapseClass::excitatory, g});
-    if (inhibits >= 0) net.chemical.push_back({n, inhibits, SynapseClass::inhibitory, g});
+    const double gi = (inhibit_nS < 0.0 ? nS : inhibit_nS) * options.command_pF / 5.0;
+    if (inhibits >= 0) net.chemical.push_back({n, inhibits, SynapseClass::inhibitory, gi});
   };
-  sensor("ALM", Sense::gentle_touch_anterior, ava, avb, 2.0);  // the ALML/R pair
-  sensor("AVM", Sense::gentle_touch_anterior, ava, avb, 1.0);
+  // AVD (Chalfie et al. 1985's anterior touch interneuron; AVDL/R -> AVAL/R
+  // is 63 glutamatergic synapses in c302's table; avd_ava_nS is tuned: at
+  // 30 nS a charged AVD holds AVA near -6 mV, as ALM/AVM's direct synapses
+  // did during a touch before). Its membrane is slow (tau avd_tau_s,
+  // tuned): a touch charges it within about 0.2 s, and after the touch it
+  // falls back over seconds, holding AVA up so that the reversal outlasts
+  // a tap by 1-2 s. Its rest, -45 mV,
+  // sits well below the sigmoid (s = 0.001) because the fixed-point engine
+  // stalls a slow membrane a few mV above rest (a per-step change below one
+  // LSB of V rounds to zero; at tau 2 s and rest -35 mV AVD stuck at
+  // -27.6 mV and held AVA half on): there, the stall leaves AVA alone. For
+  // the same reason avd_tau_s is at most 1.5 s.
+  const int avd = add(net, "AVD", NeuronModel::graded, options.command_pF);
+  net.neurons[static_cast<std::size_t>(avd)].leak_nS = options.command_pF / (1e3 * options.avd_tau_s);
+  net.neurons[static_cast<std::size_t>(avd)].rest_mV = -45.0;
+  net.chemical.push_back({avd, ava, SynapseClass::excitatory, options.avd_ava_nS});
+  // RIM: AVA's gap-junction partner (AVAL-RIMR 3, AVAR-RIML 2, AVAR-RIMR 1
+  // contacts in c302's table), whose tyramine inhibits AVB through the
+  // chloride channel LGC-55 (Pirri et al. 2009; RIM -> AVB is 12 synapses in
+  // the table): forward is off while AVA is up. A light neuron (rim_pF =
+  // 1 pF, tau 10 ms) follows AVA through a weak gap junction that barely
+  // loads AVA (tuned, 0.3 nS; at 1 nS the backward command stopped the
+  // worm): at three quarters of the way from its rest to AVA, it sits near
+  // -20 mV (s = 0.85) while a touch holds AVA near -6 mV. Its rest, -60 mV
+  // (tuned), keeps its output in forward crawling (AVA near -36 mV, RIM
+  // near -42 mV) at 0.4 %: at rest -45 mV the 1.3 % it leaked onto AVB
+  // changed the forward crawl's wave. RIM -> AVB (tuned): 5 nS let AVB
+  // back on during a tap's reversal.
+  const int rim = add(net, "RIM", NeuronModel::graded, options.rim_pF);
+  net.neurons[static_cast<std::size_t>(rim)].rest_mV = -60.0;
+  net.gap.push_back({ava, rim, options.ava_rim_gap_nS});
+  net.chemical.push_back({rim, avb, SynapseClass::inhibitory, options.rim_avb_nS});
+  // ALM (ALML/R) and AVM sense anterior gentle touch. Their excitation now
+  // reaches AVA through AVD (Chalfie et al. 1985; in c302's table ALML ->
+  // AVDR is 1 chemical synapse and AVM-AVDL 2 gap contacts), scaled by
+  // avd_input_scale (tuned) so that AVD charges over about the 0.2 s of a
+  // tap and the response grows with the force. Their inhibition of AVB (AVM
+  // -> AVBL/R 12 synapses) is unchanged.
+  sensor("ALM", Sense::gentle_touch_anterior, avd, avb, 2.0 * options.avd_input_scale, 2.0);  // the ALML/R pair
+  sensor("AVM", Sense::gentle_touch_anterior, avd, avb, 1.0 * options.avd_input_scale, 1.0);
   sensor("PLM", Sense::gentle_touch_posterior, avb, ava, 2.0);  // the PLML/R pair
   sensor("PVM", Sense::gentle_touch_posterior, avb, ava, 0.25);
   sensor("FLP", Sense::harsh_touch_anterior, ava, avb, 2.0);  // the FLPL/R pair
@@ -176,6 +220,15 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
     net.gap.push_back({avb, vb, b_gap * 39.0 / 16.0});
     net.gap.push_back({ava, da, options.command_gap_a_nS});
     net.gap.push_back({ava, va, options.command_gap_a_nS * 62.0 / 40.0});
+    // AVA's chemical synapses on the A-type neurons (AVA is cholinergic;
+    // c302's table labels them FMRFamide): AVAL/R -> DA 83 and -> VA 84
+    // synapses, so one conductance for both (tuned). Unlike
+    // the gap junctions, which need AVA well above 0 mV (the command drive)
+    // to bring an A-type into its band, they saturate once AVA is above
+    // about -15 mV: a touch, which through AVD's synapse can bring AVA only
+    // towards E_exc = 0 mV, switches the backward rhythm on as well.
+    net.chemical.push_back({ava, da, SynapseClass::excitatory, options.command_chem_a_nS});
+    net.chemical.push_back({ava, va, SynapseClass::excitatory, options.command_chem_a_nS});
     net.chemical.push_back({db, vd, SynapseClass::excitatory, 0.3});
     net.chemical.push_back({da, vd, SynapseClass::excitatory, 0.3});
     net.chemical.push_back({vb, dd, SynapseClass::excitatory, 0.3});

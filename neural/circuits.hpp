@@ -115,9 +115,28 @@ struct MotorCircuitOptions {
   // The commands' gap junctions onto the dorsal neurons; the ventral ones
   // are stronger in the ratio of c302's contact counts (circuits.cpp).
   double command_gap_nS = 0.04;
-  double command_gap_a_nS = 0.04;
+  double command_gap_a_nS = 0.035;  // tuned with command_chem_a_nS
   double vd_inhibition_nS = 0.2;  // VD -> VB, VA
   double command_pF = 50.0;       // AVB, AVA
+  // AVA's chemical synapses on DA and VA (83 and 84 in c302's table).
+  // Tuned with command_gap_a_nS: a touch, which brings AVA only to about
+  // -6 mV through AVD, must switch the backward rhythm on, and the command
+  // drive (AVA near +12 mV) must still crawl backwards.
+  double command_chem_a_nS = 0.02;
+  // Anterior touch and tap: ALM/AVM -> AVD -> AVA (circuits.cpp). Tuned:
+  // AVD's membrane time constant (at most 1.5 s: the fixed-point engine
+  // stalls a slower one above rest), the ALM/AVM -> AVD conductance
+  // relative to their old ones onto AVA (AVD charges over about the 0.2 s
+  // of a tap, so a stronger tap holds the reversal longer), and AVD -> AVA.
+  double avd_tau_s = 1.5;
+  double avd_input_scale = 0.03;
+  double avd_ava_nS = 30.0;
+  // RIM, AVA's gap-junction partner, inhibits AVB (tyramine, LGC-55). Tuned:
+  // a light RIM on a weak gap junction follows AVA without loading it (at
+  // 1 nS the backward command stops crawling).
+  double rim_pF = 1.0;
+  double ava_rim_gap_nS = 0.3;
+  double rim_avb_nS = 10.0;
 };
 Circuit motor_circuit(const MotorCircuitOptions& options = {});
 

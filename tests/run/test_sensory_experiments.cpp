@@ -67,17 +67,6 @@ TEST(SensoryExperiments, HarshTouchToTheTailSendsABackwardCrawlForward) {
   EXPECT_GT(r["speed_during_mm_per_s"].get<double>(), 0.0);
 }
 
-// A tap reaches every gentle touch neuron. With PLM and PVM opposing ALM
-// and AVM, the anterior cells only just win: the worm slows (measured 0.26
-// to 0.13 mm/s at 5 uN) but does not reverse, unlike the mostly-reversal
-// tap response of Rankin's assays. The test checks what happens.
-TEST(SensoryExperiments, TapSlowsAForwardCrawl) {
-  const nlohmann::json r =
-      response(scene_file("crawl-neural.json"), "tap", {{"type", "tap"}, {"time_s", 4.0}, {"force_uN", 5.0}});
-  EXPECT_GT(r["speed_before_mm_per_s"].get<double>(), 0.0);
-  EXPECT_LT(r["speed_during_mm_per_s"].get<double>(), 0.7 * r["speed_before_mm_per_s"].get<double>());
-}
-
 std::vector<std::vector<double>> read_rows(const fs::path& file, std::vector<std::string>* header = nullptr) {
   std::ifstream in(file);
   std::string line;
@@ -94,6 +83,50 @@ std::vector<std::vector<double>> read_rows(const fs::path& file, std::vector<std
     rows.push_back(std::move(values));
   }
   return rows;
+}
+
+// Mean speed of the centroid along the body axis (tail -> head, the axis
+// from the centroid to the head ring at `from`) over [from, to] in
+// trajectory.csv (t, then x, y, z of every node, head ring first), mm/s.
+double axial_speed_mm_per_s(const std::vector<std::vector<double>>& rows, int nodes_per_ring, double from,
+                            double to) {
+  std::size_t i = 0, j = 0;
+  while (i < rows.size() && rows[i][0] < from) ++i;
+  while (j + 1 < rows.size() && rows[j + 1][0] <= to) ++j;
+  const auto centre = [&](std::size_t r, int nodes) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int k = 0; k < nodes; ++k) c += Eigen::Vector2d(rows[r][1 + 3 * k], rows[r][2 + 3 * k]);
+    return Eigen::Vector2d(c / nodes);
+  };
+  const int all = static_cast<int>((rows[i].size() - 1) / 3);
+  const Eigen::Vector2d axis = (centre(i, nodes_per_ring) - centre(i, all)).normalized();
+  return 1e3 * (centre(j, all) - centre(i, all)).dot(axis) / (rows[j][0] - rows[i][0]);
+}
+
+// A tap reaches every gentle touch neuron. ALM/AVM excite AVD, whose slow
+// membrane (tau 1.5 s) holds AVA up for seconds after the tap, and RIM,
+// following AVA, silences AVB: the worm reverses, for longer than the 0.2 s
+// tap, then crawls forward again, as in Rankin's tap assays (measured, tap
+// at 4 s: -0.059 mm/s over 4.2-6 s, +0.132 mm/s over 7-8 s).
+TEST(SensoryExperiments, TapReversesAForwardCrawlForLongerThanTheTap) {
+  nlohmann::json doc = scene_file("crawl-neural.json");
+  doc["run"]["duration_s"] = 8.0;
+  doc["stimuli"] = nlohmann::json::array({{{"type", "tap"}, {"time_s", 4.0}, {"force_uN", 5.0}}});
+  const fs::path out = fs::path(::testing::TempDir()) / "lockworm-sense-tap";
+  const nlohmann::json summary = run(doc, "tap", out);
+  const nlohmann::json r = summary["stimuli"]["responses"][0];
+  std::printf("tap: %s\n", r.dump().c_str());
+  const auto rows = read_rows(out / "trajectory.csv");
+  fs::remove_all(out);
+  ASSERT_FALSE(r["reversal_latency_s"].is_null());
+  EXPECT_LT(r["reversal_latency_s"].get<double>(), 0.5);
+  EXPECT_GT(r["speed_before_mm_per_s"].get<double>(), 0.0);
+  const int ring = doc["worm"]["nodes_per_ring"].get<int>();
+  const double after = axial_speed_mm_per_s(rows, ring, 4.2, 6.0);
+  const double later = axial_speed_mm_per_s(rows, ring, 7.0, 8.0);
+  std::printf("tap: %.3f mm/s over 4.2-6 s, %.3f mm/s over 7-8 s\n", after, later);
+  EXPECT_LT(after, -0.03) << "still backward 1.8 s after the tap";
+  EXPECT_GT(later, 0.03) << "forward again";
 }
 
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {
