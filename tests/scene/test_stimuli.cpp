@@ -75,8 +75,9 @@ TEST(Ablate, AnUnknownNameIsAnError) {
   } catch (const neural::NetworkError& e) {
     EXPECT_NE(std::string(e.what()).find("'XYZ'"), std::string::npos) << e.what();
   }
-  // "AV" is no class: AVA/AVB continue with letters that are not sides.
-  EXPECT_THROW(neural::ablate(c, {"AV"}), neural::NetworkError);
+  // "AL" is no class: ALM continues with a letter that is not a side. ("AV"
+  // no longer serves: anatomy::in_class reads AVD as class AV, side D.)
+  EXPECT_THROW(neural::ablate(c, {"AL"}), neural::NetworkError);
 }
 
 // The exposure of a list of stimuli at time t (the nose plays no part in touch).
