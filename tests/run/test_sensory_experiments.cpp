@@ -5,6 +5,7 @@
 // summary's approach figures are the trajectory's own.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -139,6 +140,53 @@ TEST(SensoryExperiments, TapReversesAForwardCrawlForLongerThanTheTap) {
   EXPECT_GT(reversals[0]["distance_mm"].get<double>(), 0.05);
   EXPECT_TRUE(summary["behaviour"]["turns"].empty());
   EXPECT_EQ(summary["behaviour"]["heading"]["time_s"].size(), 17U);  // 0, 0.5, ..., 8 s
+}
+
+// Repeated taps habituate, faster at short intervals than at long ones
+// (Rankin et al. 1990): three 1 uN taps every 3 s and every 12 s, each
+// answered by AVD, the anterior touch interneuron, whose peak depolarisation
+// after each tap is read from neurons.csv. A swimming worm, since AVD hears
+// only the touch neurons and water runs four times faster than agar. 1 uN
+// keeps the touch neurons below saturation, so AVD's answer is graded.
+std::vector<double> avd_peaks(double period_s, int taps) {
+  nlohmann::json doc = scene_file("swim.json");
+  doc["driver"]["backend"] = "hls";
+  doc["run"]["duration_s"] = 1.0 + period_s * taps;
+  doc["stimuli"] = nlohmann::json::array();
+  for (int k = 0; k < taps; ++k)
+    doc["stimuli"].push_back({{"type", "tap"}, {"time_s", 1.0 + period_s * k}, {"force_uN", 1.0}});
+  const fs::path out = fs::path(::testing::TempDir()) / ("lockworm-sense-habituation-" + std::to_string(period_s));
+  run(doc, "habituation", out);
+  std::vector<std::string> header;
+  const auto rows = read_rows(out / "neurons.csv", &header);
+  fs::remove_all(out);
+  const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), "AVD_mV") - header.begin());
+  std::vector<double> peaks(static_cast<std::size_t>(taps), -1e9);
+  for (const auto& row : rows)
+    for (int k = 0; k < taps; ++k) {
+      const double onset = 1.0 + period_s * k;
+      if (row[0] >= onset && row[0] < onset + 1.0)
+        peaks[static_cast<std::size_t>(k)] = std::max(peaks[static_cast<std::size_t>(k)], row[column]);
+    }
+  std::printf("AVD peaks, taps every %.0f s:", period_s);
+  for (double p : peaks) std::printf(" %.2f", p);
+  std::printf(" mV\n");
+  return peaks;
+}
+
+TEST(SensoryExperiments, RepeatedTapsHabituateFasterAtShortIntervals) {
+  const std::vector<double> fast = avd_peaks(3.0, 3), slow = avd_peaks(12.0, 3);
+  const double rest = -45.0;  // AVD's rest
+  for (const auto* p : {&fast, &slow}) {
+    EXPECT_GT((*p)[0], rest + 10.0) << "the first tap reaches AVD";
+    EXPECT_LT((*p)[1], (*p)[0]);
+    EXPECT_LT((*p)[2], (*p)[1]);
+  }
+  // The response left by the third tap, as a fraction of the first's
+  // (measured: -11.4, -19.9, -30.6 mV every 3 s; -11.4, -20.6, -27.7 mV
+  // every 12 s; the second tap 3 s on still rides on AVD's decay from the
+  // first).
+  EXPECT_LT((fast[2] - rest) / (fast[0] - rest), (slow[2] - rest) / (slow[0] - rest));
 }
 
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {
