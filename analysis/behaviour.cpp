@@ -59,15 +59,18 @@ struct Odometer {
   double heading = 0.0;  // rad, unwrapped
   bool started = false;
   MidlineFrame previous;
+  double previous_heading = 0.0;  // body_heading(previous), wrapped
   void add(const MidlineFrame& f) {
+    const double h = body_heading(f);
     if (started) {
       travel += axial_travel(previous, f);
-      heading += wrap(body_heading(f) - body_heading(previous));
+      heading += wrap(h - previous_heading);
     } else {
-      heading = body_heading(f);
+      heading = h;
       started = true;
     }
     previous = f;
+    previous_heading = h;
   }
 };
 
