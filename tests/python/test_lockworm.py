@@ -265,9 +265,14 @@ def test_ctrl_c_stops_a_run_with_nothing_written(tmp_path):
 def test_stepping_releases_the_gil():
     """Another Python thread keeps running while a Simulation steps: its
     longest pause is short next to the step() call (a held GIL would stop
-    it for the whole call)."""
+    it for the whole call). The step count is calibrated on this machine so
+    the call lasts about half a second however fast the host is."""
     sim = lockworm.Simulation(SHORT, backend="hls")
-    stepping = threading.Thread(target=sim.step, args=(300,))
+    begun = time.perf_counter()
+    sim.step(100)
+    per_step = (time.perf_counter() - begun) / 100
+    steps = max(300, int(0.5 / per_step))
+    stepping = threading.Thread(target=sim.step, args=(steps,))
     start = last = time.perf_counter()
     longest = 0.0
     stepping.start()  # returns once the new thread lets go of the GIL
@@ -275,5 +280,5 @@ def test_stepping_releases_the_gil():
         now = time.perf_counter()
         longest, last = max(longest, now - last), now
     took = time.perf_counter() - start
-    assert sim.neural_steps == 300
-    assert took > 0.2 and longest < took / 4, (took, longest)
+    assert sim.neural_steps == 100 + steps
+    assert longest < took / 4, (steps, took, longest)
