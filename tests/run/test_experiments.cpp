@@ -69,6 +69,63 @@ TEST(Experiments, AblatingAvbWeakensForwardCrawling) {
   EXPECT_LT(ablated["frequency_hz"].get<double>(), 0.8 * intact["frequency_hz"].get<double>());
 }
 
+// The other ablations of Chalfie et al. 1985, each against the intact worm
+// (direction and ratio). Without the B-type motor neurons (DB, VB) forward
+// movement fails and backward remains; without the A-type (DA, VA) the
+// reverse. Measured on hls: intact forward 0.733 mm in 6 s, backward
+// -0.543 mm; without DB/VB forward 0.000 mm and backward -0.543 mm;
+// without DA/VA backward 0.000 mm and forward 0.736 mm.
+// Runs the forward and the backward crawl intact and with `ablate`; the
+// direction `lost_scene` crawls must be gone, the other kept at 80 % or more.
+void expect_one_direction_lost(const std::string& ablate, const std::string& lost_scene,
+                               const std::string& kept_scene) {
+  const std::string setting = "driver.ablate=" + ablate;
+  const nlohmann::json lost = run(lost_scene), lost_ablated = run(lost_scene, {setting});
+  const nlohmann::json kept = run(kept_scene), kept_ablated = run(kept_scene, {setting});
+  ASSERT_GT(std::abs(lost["distance_mm"].get<double>()), 0.3);
+  ASSERT_GT(std::abs(kept["distance_mm"].get<double>()), 0.3);
+  EXPECT_LT(std::abs(lost_ablated["distance_mm"].get<double>()), 0.1 * std::abs(lost["distance_mm"].get<double>()));
+  EXPECT_GT(kept_ablated["distance_mm"].get<double>() / kept["distance_mm"].get<double>(), 0.8);
+  EXPECT_EQ(kept_ablated["wave_direction"], kept["wave_direction"]);
+}
+
+TEST(Experiments, AblatingTheBTypesStopsForwardButNotBackward) {
+  expect_one_direction_lost(R"(["DB","VB"])", "crawl-neural.json", "reverse-neural.json");
+}
+
+TEST(Experiments, AblatingTheATypesStopsBackwardButNotForward) {
+  expect_one_direction_lost(R"(["DA","VA"])", "reverse-neural.json", "crawl-neural.json");
+}
+
+// Chalfie et al. 1985: without AVA (with AVD and AVE) backward movement is
+// weak. Here it is lost, as forward is without AVB: AVA's gap drive is what
+// brings the A-type neurons into their band (measured: 0.000 mm against
+// -0.543 mm intact).
+TEST(Experiments, AblatingAvaWeakensBackwardCrawling) {
+  const nlohmann::json intact = run("reverse-neural.json");
+  const nlohmann::json ablated = run("reverse-neural.json", {R"(driver.ablate=["AVA"])"});
+  EXPECT_EQ(ablated["ablated"], nlohmann::json::array({"AVA"}));
+  ASSERT_LT(intact["distance_mm"].get<double>(), -0.3);
+  EXPECT_LT(ablated["distance_mm"].get<double>() / intact["distance_mm"].get<double>(), 0.4);
+}
+
+// Chalfie et al. 1985: the anterior touch response runs through AVD. With
+// AVD ablated the touch no longer reverses the worm; ALM and AVM still
+// inhibit AVB, so it stops. Measured on hls (touch-anterior.json, 2 uN at
+// 4 s): intact, reversal after 0.11 s at -0.086 mm/s; without AVD, no
+// reversal and +0.005 mm/s during the touch (0.138 before).
+TEST(Experiments, AblatingAvdRemovesTheAnteriorTouchReversal) {
+  const nlohmann::json intact = run("touch-anterior.json");
+  const nlohmann::json ablated = run("touch-anterior.json", {R"(driver.ablate=["AVD"])"});
+  const auto& before = intact["stimuli"]["responses"][0];
+  const auto& after = ablated["stimuli"]["responses"][0];
+  ASSERT_FALSE(before["reversal_latency_s"].is_null());
+  EXPECT_TRUE(after["reversal_latency_s"].is_null());
+  EXPECT_TRUE(ablated["behaviour"]["reversals"].empty());
+  EXPECT_GT(after["speed_during_mm_per_s"].get<double>(), -0.02);
+  EXPECT_LT(after["speed_during_mm_per_s"].get<double>(), 0.5 * after["speed_before_mm_per_s"].get<double>());
+}
+
 // In water (Gray & Hancock drag, no plate) the model needs no contact solve
 // and the worm swims. The gait adapts, from the one circuit and parameter
 // set, with only the medium changed (crawl-neural.json: BBC 2012's agar
