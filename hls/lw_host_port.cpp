@@ -41,7 +41,7 @@ int entries_visited(const EngineConfig& c) {
 }
 
 uint32_t step_cycles(int neurons, int muscles, int entries) {
-  return static_cast<uint32_t>(17 * neurons + 12 * muscles + entries + 3);
+  return static_cast<uint32_t>(entries + neurons + muscles + 20);
 }
 
 uint32_t step_cycles(const EngineConfig& c) {

@@ -44,8 +44,10 @@ struct EngineHangError : std::runtime_error {
 // Entries one step visits: the pointer walk over the row ends.
 int entries_visited(const EngineConfig& config);
 
-// Busy cycles of one step: 17 per neuron, 12 per muscle, one per entry
-// visited, and 3 (docs/neural-engine.md derives it state by state).
+// Busy cycles of one step: one per entry visited, one per neuron and per
+// muscle (its row-end marker; the finish overlaps the next row), and 20 for
+// the row-end prefetches and the finish pipelines' drains
+// (docs/neural-engine.md derives it cycle by cycle).
 uint32_t step_cycles(int neurons, int muscles, int entries);
 uint32_t step_cycles(const EngineConfig& config);
 

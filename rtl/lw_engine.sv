@@ -2,15 +2,18 @@
 // to 512 neurons (graded or bistable), 16384 connection entries and 128
 // muscle drivers, configured and stepped through a word-wide host port.
 //
-// One step visits every target in order, neurons first, then muscles. For
-// each target it streams that target's connection entries through a
-// 4-stage pipeline (entry -> presynaptic V -> activation table -> multiply ->
-// accumulate), one entry per cycle, then finishes the target with one shared
-// multiplier. Neurons read the old bank of V and write the new one, so the
-// result does not depend on the update order; muscles read the new bank.
-// The arithmetic is specified in docs/neural-engine.md and is bit-exact with
-// hls/lw_engine.cpp. Cycles per step:
-//   17 * neurons + 12 * muscles + entries visited + 3.
+// One step visits every target in order, neurons first, then muscles. It
+// streams the connection entries through a 4-stage pipeline (entry ->
+// presynaptic V -> activation table -> multiply -> accumulate), one entry
+// per cycle, with one marker cycle after each target's row; the marker hands
+// the row's sums to a finish pipeline of its own (four multipliers for a
+// neuron, one for a muscle), so finishing one target overlaps streaming the
+// next and a target costs its entries plus one cycle. Neurons read the old
+// bank of V and write the new one, so the result does not depend on the
+// update order; muscles read the new bank, so they wait for the last neuron's
+// write. The arithmetic is specified in docs/neural-engine.md and is
+// bit-exact with hls/lw_engine.cpp. Cycles per step:
+//   entries visited + neurons + muscles + 20.
 //
 // VFrac and KFrac are the fraction bits of V (Q7.VFrac, mV) and K
 // (Q1.KFrac); every other width follows from them. The defaults (V Q7.8,
@@ -42,8 +45,8 @@ module lw_engine #(
   localparam int SW = 1 + LwSInt + 2 * KFrac;       // S = KW + KW: a K*K product
   localparam int PW = 1 + LwPInt + KFrac + VFrac;   // P = KW + VW: a K*V product
   localparam int KF = KFrac;
-  // The one multiplier takes a K operand and a K or V one; its product is
-  // as wide as the wider of S and P.
+  // Every multiplier takes a K operand and a K or V one; its product is as
+  // wide as the wider of S and P.
   localparam int MW = (VW > KW) ? VW : KW;
   localparam int ProdW = KW + MW;
   localparam int NIdxW = LwIndexBits;
@@ -105,11 +108,17 @@ module lw_engine #(
   function automatic logic [LwSigBits-1:0] sig_index(input logic [VW-1:0] v);
     sig_index = {~v[VW-1], v[VW-2 -: LwSigBits-1]};
   endfunction
+  // A row end is clamped to the entry memory.
+  function automatic logic [EEndW-1:0] clamp_end(input logic [EEndW-1:0] e);
+    clamp_end = (e > EEndW'(LwMaxEntries)) ? EEndW'(LwMaxEntries) : e;
+  endfunction
 
-  typedef enum logic [4:0] {
-    StIdle, StSelect, StFetch, StWait, StStream,
-    StNFin0, StNFin1, StNFin2, StNFin3, StNFin4, StNFin5, StNFin6, StNFin7, StNFin8, StNFin9,
-    StMFin0, StMFin1, StMFin2, StMFin3, StMFin4, StFinish, StHang
+  // StPre0/StPre1 fetch the first row end of a phase; StStream issues one
+  // entry or one row-end marker per cycle; StGap waits for the last neuron's
+  // new V to reach the V memory before the muscles read it; StTail waits for
+  // the last theta write.
+  typedef enum logic [3:0] {
+    StIdle, StPre0, StPre1, StStream, StGap, StTail, StFinish, StHang
   } state_e;
 
   state_e state_q, state_d;
@@ -176,10 +185,19 @@ module lw_engine #(
   end
 
   // ---- engine datapath registers ----
+  // The gap after the last neuron marker: its new V is written 11 cycles
+  // after it issues (4 stream stages, 7 finish stages), and the first muscle
+  // entry reads V one cycle after it issues, so the muscles start issuing 11
+  // cycles after the last neuron marker: 9 gap cycles and one StPre1.
+  localparam int GapCycles = 9;
+  // The last muscle marker's theta is written 8 cycles after it issues (4
+  // stream stages, 4 finish stages); StFinish is the eighth.
+  localparam int TailCycles = 7;
+
   logic muscle_q, muscle_d;
   logic [9:0] idx_q, idx_d;
   logic [EEndW-1:0] ptr_q, ptr_d, end_q, end_d;
-  logic [1:0] drain_q, drain_d;
+  logic [3:0] wait_q, wait_d;
   logic rbank;
   assign rbank = muscle_q ? !bank_q : bank_q;
 
@@ -191,16 +209,41 @@ module lw_engine #(
   logic type_rdata;
   logic [31:0] entry_rdata;
 
-  // stream pipeline
-  logic issue;
+  // Each cycle of StStream issues either the entry at ptr or, once ptr has
+  // reached the row's end, one marker for the row (idx). The marker travels
+  // down the stream pipeline behind the row's last entry: at stage 1 it
+  // reads the target's own V and type through the stream's V port (free,
+  // since the marker is not an entry), and at stage 4, when the row's sums
+  // are complete, it hands them to the finish pipeline and clears them for
+  // the next row, whose entries are already in the pipeline behind it. So a
+  // row costs its entries plus one cycle, whatever the finish takes.
+  logic in_stream, issue, marker, last_row;
+  assign in_stream = (state_q == StStream);
+  assign issue = in_stream && (ptr_q < end_q);
+  assign marker = in_stream && !(ptr_q < end_q);
+  assign last_row = (idx_q + 10'd1) == (muscle_q ? 10'(m_eff) : n_eff);
+
+  // Row-end prefetch: the row-end memories are read at idx + 1 (idx + 2 in
+  // a marker cycle, as idx advances), so the next row's end is on their read
+  // port whenever a marker needs it, even for back-to-back empty rows.
+  // StPre0 and the gap read row 0 of the next phase.
+  logic [NIdxW-1:0] re_addr;
+  assign re_addr = (state_q == StPre0 || state_q == StGap) ? '0
+                 : idx_q[NIdxW-1:0] + NIdxW'(1) + NIdxW'(marker);
+  logic [EEndW-1:0] next_end;
+  assign next_end = clamp_end(muscle_q ? mrowend_rdata : rowend_rdata);
+
+  // stream pipeline: v* entry valid, mk* marker valid, m*_idx the marker's
+  // target index
   logic v1_q, v2_q, v3_q, v4_q;
+  logic mk1_q, mk2_q, mk3_q, mk4_q;
+  logic [NIdxW-1:0] m1_idx_q, m2_idx_q, m3_idx_q, m4_idx_q;
   logic [1:0] p2_kind_q, p3_kind_q, p4_kind_q;
   logic signed [KW-1:0] p2_w_q, p3_w_q, p4_w_q;
-  logic signed [VW-1:0] p3_v_q;
-  logic p3_on_q, p3_type_q;
+  logic signed [VW-1:0] p3_v_q, p4_v_q;
+  logic p3_on_q, p3_type_q, p4_on_q, p4_type_q;
   logic [NIdxW-1:0] s1_pre;
   logic [1:0] s1_kind;
-  assign issue = (state_q == StStream) && (ptr_q < end_q);
   assign s1_pre = entry_rdata[KW +: NIdxW];
   assign s1_kind = muscle_q ? 2'(LwKindExc) : entry_rdata[31:30];
 
@@ -208,55 +251,54 @@ module lw_engine #(
   logic signed [SW-1:0] acc_exc_q, acc_inh_q, acc_g_q;
   logic signed [PW-1:0] acc_gv_q;
 
-  // the shared multiplier
-  logic signed [KW-1:0] mul_a;
+  // the stream's multiplier (stage 3)
+  logic signed [KW-1:0] s3_out;
   logic signed [MW-1:0] mul_b;
   logic signed [ProdW-1:0] prod_q;
-
-  // finish registers
-  logic signed [VW-1:0] f_v_q, f_von_q, f_voff_q, f_dleak_q, f_dexc_q, f_dinh_q;
-  logic signed [KW-1:0] f_kleak_q, f_sexc_q, f_sinh_q, f_g_q, f_theta_q, f_diff_q, f_drive_q;
-  logic f_on_q, f_type_q;
-  logic signed [PW-1:0] f_acc_q;
-  logic signed [VW-1:0] f_vnext_q;
-  logic on_next;
-  logic signed [KW-1:0] f_thsat_q, theta_next;
-
-  // The new V and the saturated theta are registered (f_vnext_q in StNFin8,
-  // f_thsat_q in StMFin3) before the next stage uses them, so that no cycle
-  // chains an adder, a saturation and a comparison. They are computed where
-  // they are registered (the finish steps' case below): the same logic, but
-  // a cycle-based simulator then evaluates those 34-bit chains only in their
-  // own state instead of on every clock.
-  always_comb begin
-    if (!f_type_q) on_next = 1'b0;
-    else if (f_vnext_q >= f_von_q) on_next = 1'b1;
-    else if (f_vnext_q <= f_voff_q) on_next = 1'b0;
-    else on_next = f_on_q;
-    // Clamp to 0, then to theta_max, in that order (as the HLS twin does; a
-    // negative theta_max therefore wins). Written with one comparator and
-    // the two sign bits so the two clamps do not chain.
-    if (f_thsat_q[KW-1]) theta_next = theta_max_q[KW-1] ? theta_max_q : '0;
-    else if (f_thsat_q > theta_max_q) theta_next = theta_max_q;
-    else theta_next = f_thsat_q;
-  end
-
-  // multiplier operands by state: stage 3 of the stream, or a finish step
-  logic signed [KW-1:0] s3_out;
   always_comb begin
     if (p3_type_q) s3_out = p3_on_q ? KOne : '0;
     else s3_out = sig_rdata;
-    unique case (state_q)
-      StNFin2: begin mul_a = f_kleak_q; mul_b = mop_v(f_dleak_q); end
-      StNFin3: begin mul_a = f_sexc_q;  mul_b = mop_v(f_dexc_q);  end
-      StNFin4: begin mul_a = f_sinh_q;  mul_b = mop_v(f_dinh_q);  end
-      StNFin5, StNFin6: begin mul_a = f_g_q; mul_b = mop_v(f_v_q); end  // held for NFin7
-      StMFin2: begin mul_a = alpha_q;   mul_b = mop_k(f_diff_q);  end
-      default: begin
-        mul_a = p3_w_q;
-        mul_b = (p3_kind_q == 2'(LwKindGap)) ? mop_v(p3_v_q) : mop_k(s3_out);
-      end
-    endcase
+    mul_b = (p3_kind_q == 2'(LwKindGap)) ? mop_v(p3_v_q) : mop_k(s3_out);
+  end
+
+  // The neuron finish pipeline, one stage per cycle and one neuron per
+  // cycle if need be: the four products on four multipliers of their own
+  // (SB_MAC16s), then the four saturating adds in the order of the
+  // specification, each in its own stage so that no cycle chains two
+  // adder-saturate steps (the iCE40 build needs that to reach 24 MHz), then
+  // the new V, then the latch and the write (stage 8). f<k>_v_q: stage k
+  // holds a neuron.
+  logic f1_v_q, f2_v_q, f3_v_q, f4_v_q, f5_v_q, f6_v_q, f7_v_q;
+  logic [NIdxW-1:0] f1_idx_q, f2_idx_q, f3_idx_q, f4_idx_q, f5_idx_q, f6_idx_q, f7_idx_q;
+  logic signed [VW-1:0] f1_vv_q, f2_vv_q, f3_vv_q, f4_vv_q, f5_vv_q, f6_vv_q;
+  logic f1_on_q, f2_on_q, f3_on_q, f4_on_q, f5_on_q, f6_on_q, f7_on_q;
+  logic f1_type_q, f2_type_q, f3_type_q, f4_type_q, f5_type_q, f6_type_q, f7_type_q;
+  logic signed [KW-1:0] f1_kleak_q, f1_sexc_q, f1_sinh_q, f1_g_q;
+  logic signed [VW-1:0] f1_dleak_q, f1_dexc_q, f1_dinh_q;
+  logic signed [PW-1:0] f1_gv_q, f2_gv_q, f3_gv_q, f4_gv_q;
+  logic signed [PW-1:0] f2_p1_q;  // a K*V product fits P (PW = KW + VW) exactly
+  logic signed [ProdW-1:0] f2_p2_q, f2_p3_q, f2_p4_q, f3_p3_q, f3_p4_q, f4_p4_q, f5_p4_q;
+  logic signed [PW-1:0] f3_acc_q, f4_acc_q, f5_acc_q, f6_acc_q;
+  logic signed [VW-1:0] f7_vnext_q, f7_von_q, f7_voff_q;
+  logic on_next;
+
+  // The muscle finish pipeline (stage 5 writes theta).
+  logic g1_v_q, g2_v_q, g3_v_q, g4_v_q;
+  logic [MIdxW-1:0] g1_idx_q, g2_idx_q, g3_idx_q, g4_idx_q;
+  logic signed [KW-1:0] g1_drive_q, g1_theta_q, g2_theta_q, g3_theta_q, g2_diff_q, g4_thsat_q, theta_next;
+  logic signed [ProdW-1:0] g3_prod_q;
+
+  always_comb begin
+    if (!f7_type_q) on_next = 1'b0;
+    else if (f7_vnext_q >= f7_von_q) on_next = 1'b1;
+    else if (f7_vnext_q <= f7_voff_q) on_next = 1'b0;
+    else on_next = f7_on_q;
+    // Clamp to 0, then to theta_max, in that order (as the HLS twin does; a
+    // negative theta_max therefore wins). Written with one comparator and
+    // the two sign bits so the two clamps do not chain.
+    if (g4_thsat_q[KW-1]) theta_next = theta_max_q[KW-1] ? theta_max_q : '0;
+    else if (g4_thsat_q > theta_max_q) theta_next = theta_max_q;
+    else theta_next = g4_thsat_q;
   end
 
   // ---- control ----
@@ -276,7 +318,7 @@ module lw_engine #(
     if (start && host_wdata_i[LwCtrlHangBit]) begin
       state_d = StHang;  // fault injection: busy until reset, done never rises
     end else if (start) begin
-      state_d = StSelect;
+      state_d = StPre0;
       muscle_d = 1'b0;
       idx_d = '0;
       ptr_d = '0;
@@ -289,54 +331,37 @@ module lw_engine #(
     run_idx_d = idx_q;
     run_ptr_d = ptr_q;
     end_d = end_q;
-    drain_d = drain_q;
+    wait_d = wait_q;
     unique case (state_q)
       StIdle: ;  // start is the mux above
-      StSelect: begin
-        if (!muscle_q) begin
-          if (idx_q < n_eff) run_state_d = StFetch;
-          else begin
-            run_muscle_d = 1'b1;
-            run_idx_d = '0;
-          end
-        end else begin
-          if (idx_q < 10'(m_eff)) run_state_d = StFetch;
-          else run_state_d = StFinish;
-        end
-      end
-      StFetch: run_state_d = StWait;
-      StWait: begin
-        end_d = muscle_q ? mrowend_rdata : rowend_rdata;
-        if (end_d > EEndW'(LwMaxEntries)) end_d = EEndW'(LwMaxEntries);
-        drain_d = '0;
-        run_state_d = StStream;
+      StPre0: run_state_d = StPre1;
+      StPre1: begin
+        end_d = next_end;
+        wait_d = '0;
+        if (idx_q != (muscle_q ? 10'(m_eff) : n_eff)) run_state_d = StStream;
+        else if (muscle_q) run_state_d = StTail;
+        else run_state_d = StGap;
       end
       StStream: begin
         if (issue) run_ptr_d = ptr_q + 1'b1;
-        else if (drain_q == 2'd3 && muscle_q) run_state_d = StMFin0;
-        else if (drain_q == 2'd3) run_state_d = StNFin0;
-        else drain_d = drain_q + 1'b1;
+        else begin
+          end_d = next_end;
+          run_idx_d = idx_q + 1'b1;
+          if (last_row && muscle_q) run_state_d = StTail;
+          else if (last_row) run_state_d = StGap;
+        end
       end
-      StNFin0: run_state_d = StNFin1;
-      StNFin1: run_state_d = StNFin2;
-      StNFin2: run_state_d = StNFin3;
-      StNFin3: run_state_d = StNFin4;
-      StNFin4: run_state_d = StNFin5;
-      StNFin5: run_state_d = StNFin6;
-      StNFin6: run_state_d = StNFin7;
-      StNFin7: run_state_d = StNFin8;
-      StNFin8: run_state_d = StNFin9;
-      StNFin9: begin
-        run_idx_d = idx_q + 1'b1;
-        run_state_d = StSelect;
+      StGap: begin
+        wait_d = wait_q + 1'b1;
+        if (wait_q == 4'(GapCycles - 1)) begin
+          run_state_d = StPre1;
+          run_muscle_d = 1'b1;
+          run_idx_d = '0;
+        end
       end
-      StMFin0: run_state_d = StMFin1;
-      StMFin1: run_state_d = StMFin2;
-      StMFin2: run_state_d = StMFin3;
-      StMFin3: run_state_d = StMFin4;
-      StMFin4: begin
-        run_idx_d = idx_q + 1'b1;
-        run_state_d = StSelect;
+      StTail: begin
+        wait_d = wait_q + 1'b1;
+        if (wait_q == 4'(TailCycles - 1)) run_state_d = StFinish;
       end
       StFinish: run_state_d = StIdle;
       StHang: run_state_d = StHang;
@@ -351,11 +376,26 @@ module lw_engine #(
       idx_q <= '0;
       ptr_q <= '0;
       end_q <= '0;
-      drain_q <= '0;
+      wait_q <= '0;
       v1_q <= 1'b0;
       v2_q <= 1'b0;
       v3_q <= 1'b0;
       v4_q <= 1'b0;
+      mk1_q <= 1'b0;
+      mk2_q <= 1'b0;
+      mk3_q <= 1'b0;
+      mk4_q <= 1'b0;
+      f1_v_q <= 1'b0;
+      f2_v_q <= 1'b0;
+      f3_v_q <= 1'b0;
+      f4_v_q <= 1'b0;
+      f5_v_q <= 1'b0;
+      f6_v_q <= 1'b0;
+      f7_v_q <= 1'b0;
+      g1_v_q <= 1'b0;
+      g2_v_q <= 1'b0;
+      g3_v_q <= 1'b0;
+      g4_v_q <= 1'b0;
       bank_q <= 1'b0;
       done_q <= 1'b0;
       err_q <= 1'b0;
@@ -374,11 +414,28 @@ module lw_engine #(
       idx_q <= idx_d;
       ptr_q <= ptr_d;
       end_q <= end_d;
-      drain_q <= drain_d;
+      wait_q <= wait_d;
       v1_q <= issue;
       v2_q <= v1_q;
       v3_q <= v2_q;
       v4_q <= v3_q;
+      mk1_q <= marker;
+      mk2_q <= mk1_q;
+      mk3_q <= mk2_q;
+      mk4_q <= mk3_q;
+      // muscle_q is still 0 when the last neuron marker reaches stage 4: the
+      // gap outlasts the stream pipeline.
+      f1_v_q <= mk4_q && !muscle_q;
+      f2_v_q <= f1_v_q;
+      f3_v_q <= f2_v_q;
+      f4_v_q <= f3_v_q;
+      f5_v_q <= f4_v_q;
+      f6_v_q <= f5_v_q;
+      f7_v_q <= f6_v_q;
+      g1_v_q <= mk4_q && muscle_q;
+      g2_v_q <= g1_v_q;
+      g3_v_q <= g2_v_q;
+      g4_v_q <= g3_v_q;
 
       if (start) begin
         done_q <= 1'b0;
@@ -411,28 +468,38 @@ module lw_engine #(
   end
 
   // Datapath registers without reset: each is written before it is read
-  // within a step (the valid bits and the state machine guarantee it).
+  // within a step (the valid bits and the state machine guarantee it). The
+  // finish stages load only when a neuron or muscle enters them, so a
+  // cycle-based simulator evaluates their 34-bit chains once per target
+  // rather than on every clock.
   always_ff @(posedge clk_i) begin
     // stage 1 -> 2
     p2_kind_q <= s1_kind;
     p2_w_q <= entry_rdata[KW-1:0];
+    m2_idx_q <= m1_idx_q;
+    if (marker) m1_idx_q <= idx_q[NIdxW-1:0];
     // stage 2 -> 3
     p3_kind_q <= p2_kind_q;
     p3_w_q <= p2_w_q;
     p3_v_q <= v_rdata[VW-1:0];
     p3_on_q <= v_rdata[VW];
     p3_type_q <= type_rdata;
-    // stage 3 -> 4 (and the finish steps) through the multiplier
-    prod_q <= mul_a * mul_b;
+    m3_idx_q <= m2_idx_q;
+    // stage 3 -> 4 through the multiplier
+    prod_q <= p3_w_q * mul_b;
     p4_kind_q <= p3_kind_q;
     p4_w_q <= p3_w_q;
+    p4_v_q <= p3_v_q;
+    p4_on_q <= p3_on_q;
+    p4_type_q <= p3_type_q;
+    m4_idx_q <= m3_idx_q;
 
-    if (state_q == StWait) begin
+    if (state_q == StPre1 || mk4_q) begin
       acc_exc_q <= '0;
       acc_inh_q <= '0;
       acc_g_q <= '0;
       acc_gv_q <= '0;
-    end else if (state_q == StStream && v4_q) begin
+    end else if (v4_q) begin
       unique case (p4_kind_q)
         2'(LwKindExc): acc_exc_q <= sat_s(ext_s(acc_exc_q) + ext_prod(prod_q));
         2'(LwKindInh): acc_inh_q <= sat_s(ext_s(acc_inh_q) + ext_prod(prod_q));
@@ -444,90 +511,151 @@ module lw_engine #(
       endcase
     end
 
-    unique case (state_q)
-      StNFin0: begin
-        f_sexc_q <= sat_k(rnd(ext_s(acc_exc_q)));
-        f_sinh_q <= sat_k(rnd(ext_s(acc_inh_q)));
-        f_g_q <= sat_k(ext_s(acc_g_q));
-      end
-      StNFin1: begin
-        f_v_q <= v_rdata[VW-1:0];
-        f_on_q <= v_rdata[VW];
-        f_type_q <= type_rdata;
-        f_von_q <= von_rdata;
-        f_voff_q <= voff_rdata;
-        f_kleak_q <= kleak_rdata;
-        f_dleak_q <= sat_v(ext_v(eleak_rdata) - ext_v(v_rdata[VW-1:0]) + ext_v(iext_rdata));
-        f_dexc_q <= sat_v(ext_v(e_exc_q) - ext_v(v_rdata[VW-1:0]));
-        f_dinh_q <= sat_v(ext_v(e_inh_q) - ext_v(v_rdata[VW-1:0]));
-      end
-      StNFin3: f_acc_q <= prod_q[PW-1:0];  // a K*V product fits P (PW = KW + VW) exactly
-      StNFin4: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_prod(prod_q));
-      StNFin5: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_prod(prod_q));
-      StNFin6: f_acc_q <= sat_p(ext_p(f_acc_q) + ext_p(acc_gv_q));
-      StNFin7: f_acc_q <= sat_p(ext_p(f_acc_q) - ext_prod(prod_q));
-      StNFin8: f_vnext_q <= sat_v(ext_v(f_v_q) + rnd(ext_p(f_acc_q)));
-      StMFin3: f_thsat_q <= sat_k(ext_k(f_theta_q) + rnd(ext_prod(prod_q)));
-      StMFin0: f_drive_q <= sat_k(rnd(ext_s(acc_exc_q)));
-      StMFin1: begin
-        f_theta_q <= theta_rdata;
-        f_diff_q <= sat_k(ext_k(f_drive_q) - ext_k(theta_rdata));
-      end
-      default: ;
-    endcase
+    // neuron finish, stage 1: the row's sums (complete now: the marker is at
+    // stage 4) and the target's own state (read by the marker at stage 1,
+    // and its parameters at stage 3)
+    if (mk4_q && !muscle_q) begin
+      f1_idx_q <= m4_idx_q;
+      f1_vv_q <= p4_v_q;
+      f1_on_q <= p4_on_q;
+      f1_type_q <= p4_type_q;
+      f1_sexc_q <= sat_k(rnd(ext_s(acc_exc_q)));
+      f1_sinh_q <= sat_k(rnd(ext_s(acc_inh_q)));
+      f1_g_q <= sat_k(ext_s(acc_g_q));
+      f1_gv_q <= acc_gv_q;
+      f1_kleak_q <= kleak_rdata;
+      f1_dleak_q <= sat_v(ext_v(eleak_rdata) - ext_v(p4_v_q) + ext_v(iext_rdata));
+      f1_dexc_q <= sat_v(ext_v(e_exc_q) - ext_v(p4_v_q));
+      f1_dinh_q <= sat_v(ext_v(e_inh_q) - ext_v(p4_v_q));
+    end
+    // stage 2: the four products
+    if (f1_v_q) begin
+      f2_idx_q <= f1_idx_q;
+      f2_vv_q <= f1_vv_q;
+      f2_on_q <= f1_on_q;
+      f2_type_q <= f1_type_q;
+      f2_gv_q <= f1_gv_q;
+      f2_p1_q <= f1_kleak_q * f1_dleak_q;
+      f2_p2_q <= f1_sexc_q * mop_v(f1_dexc_q);
+      f2_p3_q <= f1_sinh_q * mop_v(f1_dinh_q);
+      f2_p4_q <= f1_g_q * mop_v(f1_vv_q);
+    end
+    // stages 3-6: one saturating add each
+    if (f2_v_q) begin
+      f3_idx_q <= f2_idx_q;
+      f3_vv_q <= f2_vv_q;
+      f3_on_q <= f2_on_q;
+      f3_type_q <= f2_type_q;
+      f3_gv_q <= f2_gv_q;
+      f3_p3_q <= f2_p3_q;
+      f3_p4_q <= f2_p4_q;
+      f3_acc_q <= sat_p(ext_p(f2_p1_q) + ext_prod(f2_p2_q));
+    end
+    if (f3_v_q) begin
+      f4_idx_q <= f3_idx_q;
+      f4_vv_q <= f3_vv_q;
+      f4_on_q <= f3_on_q;
+      f4_type_q <= f3_type_q;
+      f4_gv_q <= f3_gv_q;
+      f4_p4_q <= f3_p4_q;
+      f4_acc_q <= sat_p(ext_p(f3_acc_q) + ext_prod(f3_p3_q));
+    end
+    if (f4_v_q) begin
+      f5_idx_q <= f4_idx_q;
+      f5_vv_q <= f4_vv_q;
+      f5_on_q <= f4_on_q;
+      f5_type_q <= f4_type_q;
+      f5_p4_q <= f4_p4_q;
+      f5_acc_q <= sat_p(ext_p(f4_acc_q) + ext_p(f4_gv_q));
+    end
+    if (f5_v_q) begin
+      f6_idx_q <= f5_idx_q;
+      f6_vv_q <= f5_vv_q;
+      f6_on_q <= f5_on_q;
+      f6_type_q <= f5_type_q;
+      f6_acc_q <= sat_p(ext_p(f5_acc_q) - ext_prod(f5_p4_q));
+    end
+    // stage 7: the new V, and the thresholds (read at stage 5 by index)
+    if (f6_v_q) begin
+      f7_idx_q <= f6_idx_q;
+      f7_on_q <= f6_on_q;
+      f7_type_q <= f6_type_q;
+      f7_von_q <= von_rdata;
+      f7_voff_q <= voff_rdata;
+      f7_vnext_q <= sat_v(ext_v(f6_vv_q) + rnd(ext_p(f6_acc_q)));
+    end
+
+    // muscle finish: drive, difference, product, new theta (then the clamp
+    // and the write at stage 5)
+    if (mk4_q && muscle_q) begin
+      g1_idx_q <= m4_idx_q[MIdxW-1:0];
+      g1_drive_q <= sat_k(rnd(ext_s(acc_exc_q)));
+      g1_theta_q <= theta_rdata;
+    end
+    if (g1_v_q) begin
+      g2_idx_q <= g1_idx_q;
+      g2_theta_q <= g1_theta_q;
+      g2_diff_q <= sat_k(ext_k(g1_drive_q) - ext_k(g1_theta_q));
+    end
+    if (g2_v_q) begin
+      g3_idx_q <= g2_idx_q;
+      g3_theta_q <= g2_theta_q;
+      g3_prod_q <= alpha_q * mop_k(g2_diff_q);
+    end
+    if (g3_v_q) begin
+      g4_idx_q <= g3_idx_q;
+      g4_thsat_q <= sat_k(ext_k(g3_theta_q) + rnd(ext_prod(g3_prod_q)));
+    end
   end
 
   // ---- memories ----
-  logic [NIdxW-1:0] idx_n;
-  logic [MIdxW-1:0] idx_m;
-  assign idx_n = idx_q[NIdxW-1:0];
-  assign idx_m = idx_q[MIdxW-1:0];
+  // The finish reads each target's parameters by the marker's index: leak,
+  // rest and input at stream stage 3, the thresholds at finish stage 5
+  // (each answers a cycle later).
+  logic [NIdxW-1:0] fin_raddr, thr_raddr;
+  assign fin_raddr = idle ? off[NIdxW-1:0] : m3_idx_q;
+  assign thr_raddr = idle ? off[NIdxW-1:0] : f5_idx_q;
 
   logic v_we;
   logic [NIdxW:0] v_waddr, v_raddr;
   logic [VW:0] v_wdata;
-  assign v_we = idle ? (mem_wr && hit(region, 4'(LwRegionV))) : (state_q == StNFin9);
-  assign v_waddr = idle ? {bank_q, off[NIdxW-1:0]} : {!bank_q, idx_n};
-  assign v_wdata = idle ? host_wdata_i[VW:0] : {on_next, f_vnext_q};
-  // In the first finish step the V and type ports read the target itself;
-  // otherwise they follow the stream.
-  logic own_read;
-  assign own_read = (state_q == StNFin0);
-  assign v_raddr = idle ? {bank_q, off[NIdxW-1:0]} : (own_read ? {bank_q, idx_n} : {rbank, s1_pre});
+  assign v_we = idle ? (mem_wr && hit(region, 4'(LwRegionV))) : f7_v_q;
+  assign v_waddr = idle ? {bank_q, off[NIdxW-1:0]} : {!bank_q, f7_idx_q};
+  assign v_wdata = idle ? host_wdata_i[VW:0] : {on_next, f7_vnext_q};
+  // A marker at stage 1 reads its own target's V and type (old bank);
+  // otherwise the V and type ports follow the stream.
+  assign v_raddr = idle ? {bank_q, off[NIdxW-1:0]} : (mk1_q ? {bank_q, m1_idx_q} : {rbank, s1_pre});
   lw_ram_1r1w #(.Width(VW + 1), .Depth(2 * LwMaxNeurons)) u_v (
     .clk_i, .we_i(v_we), .waddr_i(v_waddr), .wdata_i(v_wdata), .raddr_i(v_raddr), .rdata_o(v_rdata)
   );
 
-  logic [NIdxW-1:0] n_raddr;
-  assign n_raddr = idle ? off[NIdxW-1:0] : idx_n;
-
   lw_ram_1r1w #(.Width(1), .Depth(LwMaxNeurons)) u_type (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionType))), .waddr_i(off[NIdxW-1:0]), .wdata_i(host_wdata_i[0]),
-    .raddr_i(idle ? off[NIdxW-1:0] : (own_read ? idx_n : s1_pre)), .rdata_o(type_rdata)
+    .raddr_i(idle ? off[NIdxW-1:0] : (mk1_q ? m1_idx_q : s1_pre)), .rdata_o(type_rdata)
   );
   lw_ram_1r1w #(.Width(VW), .Depth(LwMaxNeurons)) u_iext (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionIExt))), .waddr_i(off[NIdxW-1:0]),
-    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(n_raddr), .rdata_o(iext_rdata)
+    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(fin_raddr), .rdata_o(iext_rdata)
   );
   lw_ram_1r1w #(.Width(KW), .Depth(LwMaxNeurons)) u_kleak (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionKLeak))), .waddr_i(off[NIdxW-1:0]),
-    .wdata_i(host_wdata_i[KW-1:0]), .raddr_i(n_raddr), .rdata_o(kleak_rdata)
+    .wdata_i(host_wdata_i[KW-1:0]), .raddr_i(fin_raddr), .rdata_o(kleak_rdata)
   );
   lw_ram_1r1w #(.Width(VW), .Depth(LwMaxNeurons)) u_eleak (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionELeak))), .waddr_i(off[NIdxW-1:0]),
-    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(n_raddr), .rdata_o(eleak_rdata)
+    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(fin_raddr), .rdata_o(eleak_rdata)
   );
   lw_ram_1r1w #(.Width(EEndW), .Depth(LwMaxNeurons)) u_rowend (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionRowEnd))), .waddr_i(off[NIdxW-1:0]),
-    .wdata_i(host_wdata_i[EEndW-1:0]), .raddr_i(n_raddr), .rdata_o(rowend_rdata)
+    .wdata_i(host_wdata_i[EEndW-1:0]), .raddr_i(idle ? off[NIdxW-1:0] : re_addr), .rdata_o(rowend_rdata)
   );
   lw_ram_1r1w #(.Width(VW), .Depth(LwMaxNeurons)) u_von (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionVOn))), .waddr_i(off[NIdxW-1:0]),
-    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(n_raddr), .rdata_o(von_rdata)
+    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(thr_raddr), .rdata_o(von_rdata)
   );
   lw_ram_1r1w #(.Width(VW), .Depth(LwMaxNeurons)) u_voff (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionVOff))), .waddr_i(off[NIdxW-1:0]),
-    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(n_raddr), .rdata_o(voff_rdata)
+    .wdata_i(host_wdata_i[VW-1:0]), .raddr_i(thr_raddr), .rdata_o(voff_rdata)
   );
   lw_ram_1r1w #(.Width(KW), .Depth(1 << LwSigBits)) u_sigmoid (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionSigmoid))), .waddr_i(off[LwSigBits-1:0]),
@@ -536,15 +664,15 @@ module lw_engine #(
   );
 
   logic th_we;
-  assign th_we = idle ? (mem_wr && hit(region, 4'(LwRegionTheta))) : (state_q == StMFin4);
+  assign th_we = idle ? (mem_wr && hit(region, 4'(LwRegionTheta))) : g4_v_q;
   lw_ram_1r1w #(.Width(KW), .Depth(LwMaxMuscles)) u_theta (
-    .clk_i, .we_i(th_we), .waddr_i(idle ? off[MIdxW-1:0] : idx_m),
-    .wdata_i(idle ? host_wdata_i[KW-1:0] : theta_next), .raddr_i(idle ? off[MIdxW-1:0] : idx_m),
+    .clk_i, .we_i(th_we), .waddr_i(idle ? off[MIdxW-1:0] : g4_idx_q),
+    .wdata_i(idle ? host_wdata_i[KW-1:0] : theta_next), .raddr_i(idle ? off[MIdxW-1:0] : m3_idx_q[MIdxW-1:0]),
     .rdata_o(theta_rdata)
   );
   lw_ram_1r1w #(.Width(EEndW), .Depth(LwMaxMuscles)) u_mrowend (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionMRowEnd))), .waddr_i(off[MIdxW-1:0]),
-    .wdata_i(host_wdata_i[EEndW-1:0]), .raddr_i(idle ? off[MIdxW-1:0] : idx_m), .rdata_o(mrowend_rdata)
+    .wdata_i(host_wdata_i[EEndW-1:0]), .raddr_i(idle ? off[MIdxW-1:0] : re_addr[MIdxW-1:0]), .rdata_o(mrowend_rdata)
   );
 
   lw_spram #(.Width(32), .Depth(LwMaxEntries)) u_entry (

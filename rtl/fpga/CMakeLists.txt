@@ -36,7 +36,9 @@ endif()
 
 # Smoke check: the core alone through synth_ice40 (about 15 s). It must use
 # both SPRAM blocks for the connection list (otherwise it would fall back
-# to EBR and not fit), a DSP for the multiplier, and fit the device counts.
+# to EBR and not fit), DSPs for the multipliers (six at the default widths:
+# the stream's, four in the neuron finish, one in the muscle finish), and fit
+# the device counts.
 string(JOIN " " core_list ${LOCKWORM_RTL_CORE_SOURCES})
 string(JOIN " " top_list ${fpga_sources})
 set(smoke_script

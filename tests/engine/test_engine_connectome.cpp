@@ -45,7 +45,7 @@ TEST(EngineConnectome, RtlMatchesHlsForTenThousandSteps) {
   hls::load(rtl, *img.config, *img.state);
   const uint32_t formula = hls::step_cycles(*img.config);
   // 2194 chemical + 2 x 514 gap (517 pairs less 3 self-pairs) + 552 neuromuscular entries.
-  EXPECT_EQ(formula, 17u * 282 + 12u * 95 + 3774 + 3);
+  EXPECT_EQ(formula, 3774u + 282 + 95 + 20);
 
   std::vector<int> inputs;
   for (const char* name : {"ALML", "ALMR", "AVM", "PLML", "PLMR", "PVM", "AVBL", "AVBR", "AVAL", "AVAR", "ASHL", "ASHR"})

@@ -187,7 +187,7 @@ TEST(NetworkCompile, EntriesAreSortedByTargetAndLoadable) {
   EXPECT_EQ(hls::entry_kind(c.entry[1]), hls::kKindGap);
   EXPECT_EQ(hls::entry_index(c.entry[1]), 1);
   EXPECT_EQ(hls::entries_visited(c), 6);
-  EXPECT_EQ(hls::step_cycles(c), 17u * 3 + 12u * 3 + 6 + 3);
+  EXPECT_EQ(hls::step_cycles(c), 6u + 3 + 3 + 20);
 }
 
 }  // namespace

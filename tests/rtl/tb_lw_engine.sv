@@ -18,7 +18,7 @@
 module tb_lw_engine;
   `include "lw_formats.svh"
   // The longest step the cycle formula allows at full capacity.
-  localparam int Budget = 17 * LwMaxNeurons + 12 * LwMaxMuscles + LwMaxEntries + 3;
+  localparam int Budget = LwMaxEntries + LwMaxNeurons + LwMaxMuscles + 20;
 
   logic clk = 1'b0;
   logic rst_n = 1'b0;
