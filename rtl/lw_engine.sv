@@ -226,10 +226,14 @@ module lw_engine #(
   // Row-end prefetch: the row-end memories are read at idx + 1 (idx + 2 in
   // a marker cycle, as idx advances), so the next row's end is on their read
   // port whenever a marker needs it, even for back-to-back empty rows.
-  // StPre0 and the gap read row 0 of the next phase.
-  logic [NIdxW-1:0] re_addr;
-  assign re_addr = (state_q == StPre0 || state_q == StGap) ? '0
-                 : idx_q[NIdxW-1:0] + NIdxW'(1) + NIdxW'(marker);
+  // StPre0 and the gap read row 0 of the next phase. Both sums depend on
+  // idx_q alone, so they form beside the end-of-row compare and the marker
+  // only picks one: an adder after the compare (idx + 1 + marker) was the
+  // bitstream's critical path, at 25.7 MHz.
+  logic [NIdxW-1:0] re_addr, idx_p1, idx_p2;
+  assign idx_p1 = idx_q[NIdxW-1:0] + NIdxW'(1);
+  assign idx_p2 = idx_q[NIdxW-1:0] + NIdxW'(2);
+  assign re_addr = (state_q == StPre0 || state_q == StGap) ? '0 : (marker ? idx_p2 : idx_p1);
   logic [EEndW-1:0] next_end;
   assign next_end = clamp_end(muscle_q ? mrowend_rdata : rowend_rdata);
 
