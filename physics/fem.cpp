@@ -171,15 +171,19 @@ Mat3 skew(const Vec3& w) {
   return m;
 }
 
+// The corotational law's energy density for F = R S.
+double corotated_energy_density(const Lame& lame, const Mat3& F, const Mat3& R) {
+  const double tr = (R.transpose() * F).trace() - 3.0;  // tr(S - I)
+  return lame.mu * (F - R).squaredNorm() + 0.5 * lame.lambda * tr * tr;
+}
+
 double energy_density(FemMode mode, const Lame& lame, const Mat3& F) {
   if (mode == FemMode::linear) {
     const Mat3 eps = 0.5 * (F + F.transpose()) - Mat3::Identity();
     const double tr = eps.trace();
     return lame.mu * eps.squaredNorm() + 0.5 * lame.lambda * tr * tr;
   }
-  const Mat3 R = corotate(F, false).R;
-  const double tr = (R.transpose() * F).trace() - 3.0;  // tr(S - I)
-  return lame.mu * (F - R).squaredNorm() + 0.5 * lame.lambda * tr * tr;
+  return corotated_energy_density(lame, F, corotate(F, false).R);
 }
 
 // The corotational stress for F = R S. No dR terms: (F - R) : dR =
@@ -270,11 +274,21 @@ HexElement make_hex_element(std::array<int, 8> nodes, const VecX& rest_positions
   return e;
 }
 
-double hex_energy(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x) {
+double hex_energy(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, const GaussRotations* known,
+                  GaussRotations* found) {
   if (mode == FemMode::off) return 0.0;
   const Mat38 X = gather(e.nodes, x);
   double energy = 0.0;
-  for (int g = 0; g < 8; ++g) energy += e.weight[g] * energy_density(mode, lame, X * e.grad_n[g]);
+  for (int g = 0; g < 8; ++g) {
+    const Mat3 F = X * e.grad_n[g];
+    if (mode != FemMode::corotational) {
+      energy += e.weight[g] * energy_density(mode, lame, F);
+      continue;
+    }
+    const Mat3 R = known ? (*known)[static_cast<std::size_t>(g)] : corotate(F, false).R;
+    if (found) (*found)[static_cast<std::size_t>(g)] = R;
+    energy += e.weight[g] * corotated_energy_density(lame, F, R);
+  }
   return energy;
 }
 
@@ -369,7 +383,7 @@ void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, cons
 }
 
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, Triplets& stiffness) {
+                                 VecX& f, Triplets& stiffness, const GaussRotations* known) {
   if (mode == FemMode::off) return;
   if (mode != FemMode::corotational) {
     hex_add_force(e, mode, lame, x, f);
@@ -384,7 +398,10 @@ void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& 
   Mat38 fe = Mat38::Zero();
   for (int g = 0; g < 8; ++g) {
     const Mat3 F = X * e.grad_n[g];
-    rotations[static_cast<std::size_t>(g)] = corotate(F, full);
+    if (known && !full)
+      rotations[static_cast<std::size_t>(g)].R = (*known)[static_cast<std::size_t>(g)];
+    else
+      rotations[static_cast<std::size_t>(g)] = corotate(F, full);
     const Mat3 P = corotated_piola(lame, F, rotations[static_cast<std::size_t>(g)].R);
     fe.noalias() -= (e.weight[g] * P) * e.grad_n[g].transpose();
   }

@@ -43,7 +43,17 @@ struct HexElement {
 // std::invalid_argument.
 HexElement make_hex_element(std::array<int, 8> nodes, const VecX& rest_positions);
 
-double hex_energy(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x);
+// The rotation R of each Gauss point's polar decomposition F = R S: the
+// corotational law's costly part. The energy can hand back the rotations it
+// found at x, so that the force and stiffness at the same x (the next implicit
+// step starts where the last one's energy guard looked) reuse them; the
+// numbers are the same as computing them again.
+using GaussRotations = std::array<Mat3, 8>;
+
+// With `known`, the corotational law uses those rotations (they must be the
+// ones at x); with `found`, it stores the rotations it used there.
+double hex_energy(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x,
+                  const GaussRotations* known = nullptr, GaussRotations* found = nullptr);
 
 // f += -dE/dx for the element's nodes.
 void hex_add_force(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, VecX& f);
@@ -60,8 +70,9 @@ void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, cons
                        Triplets& stiffness);
 
 // hex_add_force then hex_add_stiffness, the same results for less work (the
-// corotational law's polar decompositions are shared).
+// corotational law's polar decompositions are shared). With `known` (the
+// rotations at x, see hex_energy) and exact = false, none is computed.
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, Triplets& stiffness);
+                                 VecX& f, Triplets& stiffness, const GaussRotations* known = nullptr);
 
 }  // namespace lockworm::physics

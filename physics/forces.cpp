@@ -60,7 +60,7 @@ double spring_activation(const Model& model, const Spring& s, const VecX& theta)
 }
 
 void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
-                     ForceAssembly& out) {
+                     ForceAssembly& out, const HexRotations* known) {
   const ModelParams& p = model.params();
   const int n = model.node_count();
   out.force.setZero(3 * n);
@@ -88,11 +88,13 @@ void assemble_forces(const Model& model, const VecX& x, const VecX& v, const Vec
 
   if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, jacobians, out);
 
-  for (const HexElement& e : model.hexes()) {
+  const std::vector<HexElement>& hexes = model.hexes();
+  for (std::size_t k = 0; k < hexes.size(); ++k) {
     if (jacobians)
-      hex_add_force_and_stiffness(e, p.fem, model.lame(), x, false, out.force, out.stiffness);
+      hex_add_force_and_stiffness(hexes[k], p.fem, model.lame(), x, false, out.force, out.stiffness,
+                                  known ? &(*known)[k] : nullptr);
     else
-      hex_add_force(e, p.fem, model.lame(), x, out.force);
+      hex_add_force(hexes[k], p.fem, model.lame(), x, out.force);
   }
 }
 
@@ -102,14 +104,18 @@ double gravity_energy(const Model& model, const VecX& x) {
   return e;
 }
 
-double potential_energy(const Model& model, const VecX& x, const VecX& theta) {
+double potential_energy(const Model& model, const VecX& x, const VecX& theta, const HexRotations* known,
+                        HexRotations* found) {
   const ModelParams& p = model.params();
   double e = gravity_energy(model, x);
   for (const Spring& s : model.geometry().springs) {
     e += spring_energy(passive_law(model, s), x, s.a, s.b);
     if (is_muscle(s)) e += spring_energy(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b);
   }
-  for (const HexElement& h : model.hexes()) e += hex_energy(h, p.fem, model.lame(), x);
+  const std::vector<HexElement>& hexes = model.hexes();
+  if (found) found->resize(hexes.size());
+  for (std::size_t k = 0; k < hexes.size(); ++k)
+    e += hex_energy(hexes[k], p.fem, model.lame(), x, known ? &(*known)[k] : nullptr, found ? &(*found)[k] : nullptr);
   return e;
 }
 

@@ -4,6 +4,9 @@
 // after the free motion, see contact.hpp.)
 #pragma once
 
+#include <vector>
+
+#include "physics/fem.hpp"
 #include "physics/model.hpp"
 
 namespace lockworm::physics {
@@ -18,11 +21,18 @@ struct ForceAssembly {
 // muscles only pull).
 double spring_activation(const Model& model, const Spring& s, const VecX& theta);
 
-void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
-                     ForceAssembly& out);
+// The Gauss points' rotations of every hex element of a model at some x, in
+// the model's element order (GaussRotations in fem.hpp).
+using HexRotations = std::vector<GaussRotations>;
 
-// Conservative energy (springs, active muscles, FEM, gravity) and kinetic energy.
-double potential_energy(const Model& model, const VecX& x, const VecX& theta);
+// With `known`, the rotations at x (as potential_energy found them there).
+void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
+                     ForceAssembly& out, const HexRotations* known = nullptr);
+
+// Conservative energy (springs, active muscles, FEM, gravity) and kinetic
+// energy. `known` and `found` as for hex_energy, for every element.
+double potential_energy(const Model& model, const VecX& x, const VecX& theta, const HexRotations* known = nullptr,
+                        HexRotations* found = nullptr);
 // The gravity part of potential_energy (its zero at z = 0).
 double gravity_energy(const Model& model, const VecX& x);
 // The energy the muscles hold at full activation (theta = 1) with every

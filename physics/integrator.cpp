@@ -1,9 +1,11 @@
 #include "physics/integrator.hpp"
 
+#include <cstring>
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -116,6 +118,14 @@ struct Stepper::Workspace {
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
   VecX kv, rhs, dv;
   VecX x_end, v_end;  // the step's end, for the energy guard
+  // The hex elements' rotations at rotations_x: the energy guard finds them
+  // at the step's end, which is where the next step starts, so its force,
+  // stiffness and starting energy need no polar decomposition of their own
+  // (they are a third of an implicit step's cost each). end_rotations
+  // receives the guard's until the step succeeds.
+  HexRotations rotations, end_rotations;
+  VecX rotations_x;
+  bool rotations_valid = false;
   double weight = 0.0;  // N: the body's, for the energy guard's floor
   double muscle_capacity = 0.0;  // J: the energy guard's smallest scale (muscle_energy_capacity)
   ContactProblem contact;
@@ -192,13 +202,26 @@ void Stepper::step(State& s) {
   const bool implicit = p.integrator != IntegratorKind::symplectic_euler;
   const bool direct = p.integrator == IntegratorKind::implicit_euler_cholmod;
 
-  assemble_forces(m, s.x, s.v, s.theta, implicit, w.forces);
-  // The energy guard's start: total energy at this step's activations.
+  // The energy guard's start: total energy at this step's activations. The
+  // rotations at s.x are the last step's when the state is (bit for bit)
+  // where that step left it, else the energy finds them here.
   double energy_start = 0.0;
+  const HexRotations* rotations = nullptr;
   if (implicit) {
-    energy_start = potential_energy(m, s.x, s.theta) + kinetic_energy(m, s.v);
+    const bool kept = w.rotations_valid && w.rotations_x.size() == s.x.size() &&
+                      std::memcmp(w.rotations_x.data(), s.x.data(), sizeof(double) * s.x.size()) == 0;
+    if (kept) {
+      energy_start = potential_energy(m, s.x, s.theta, &w.rotations) + kinetic_energy(m, s.v);
+    } else {
+      w.rotations_valid = false;
+      energy_start = potential_energy(m, s.x, s.theta, nullptr, &w.rotations) + kinetic_energy(m, s.v);
+      w.rotations_x = s.x;
+      w.rotations_valid = true;
+    }
+    rotations = &w.rotations;
     s.energy_scale = std::max(s.energy_scale, energy_start - gravity_energy(m, s.x));
   }
+  assemble_forces(m, s.x, s.v, s.theta, implicit, w.forces, rotations);
 
   // Free motion: A dv = rhs.
   VecX& dv = w.dv;
@@ -368,7 +391,8 @@ void Stepper::step(State& s) {
   if (implicit) {
     w.v_end = s.v + dv;
     w.x_end = s.x + dt * w.v_end;
-    const double energy_end = potential_energy(m, w.x_end, s.theta) + kinetic_energy(m, w.v_end);
+    const double energy_end =
+        potential_energy(m, w.x_end, s.theta, nullptr, &w.end_rotations) + kinetic_energy(m, w.v_end);
     const double gain = energy_end - energy_start;
     const double round_off = 1e-12 * (std::abs(gravity_energy(m, w.x_end)) + std::abs(energy_end)) +
                              w.weight * kEnergyGuardFloor;
@@ -389,6 +413,10 @@ void Stepper::step(State& s) {
   s.contact_surfaces = w.surfaces;
   s.contact_impulse = std::move(impulse);
 
+  if (implicit) {
+    std::swap(w.rotations, w.end_rotations);
+    w.rotations_x = w.x_end;  // the new s.x below, if it is the same to the bit
+  }
   s.v += dv;
   s.x += dt * s.v;
   s.time = static_cast<double>(s.step + 1) * dt;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <numbers>
 
 #include "physics/contact_operator.hpp"
@@ -258,6 +259,34 @@ TEST(Determinism, TwoRunsGiveBitIdenticalStates) {
     EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), sizeof(double) * static_cast<std::size_t>(a.x.size())), 0);
     EXPECT_EQ(std::memcmp(a.v.data(), b.v.data(), sizeof(double) * static_cast<std::size_t>(a.v.size())), 0);
   }
+}
+
+// A stepper keeps the FEM rotations its energy guard found at the end of a
+// step for the next one. A state moved between steps (a checkpoint restored,
+// a test's nudge) must be stepped from where it is, exactly as a new stepper
+// would step it. No floor, so no contact warm start carries over either.
+TEST(Determinism, AStateMovedBetweenStepsIsSteppedFromWhereItIs) {
+  lp::ModelParams p;
+  p.floor = false;
+  ASSERT_EQ(p.fem, lp::FemMode::corotational);
+  const lp::Model m = lp::Model::worm(p);
+  lp::SineDriverParams drive;
+  auto run = [&](bool new_stepper) {
+    auto stepper = std::make_unique<lp::Stepper>(m);
+    lp::State s = m.initial_state({});
+    for (int k = 0; k < 40; ++k) {
+      if (k == 20) {
+        for (int i = 0; i < 3 * m.node_count(); i += 7) s.x[i] += 2e-6;  // m, a few % of a segment
+        if (new_stepper) stepper = std::make_unique<lp::Stepper>(m);
+      }
+      s.theta = lp::sine_theta(drive, s.time);
+      stepper->step(s);
+    }
+    return s;
+  };
+  const lp::State kept = run(false), fresh = run(true);
+  EXPECT_EQ(std::memcmp(kept.x.data(), fresh.x.data(), sizeof(double) * static_cast<std::size_t>(kept.x.size())), 0);
+  EXPECT_EQ(std::memcmp(kept.v.data(), fresh.v.data(), sizeof(double) * static_cast<std::size_t>(kept.v.size())), 0);
 }
 
 TEST(DivergenceGuard, StopsAnUnstableRunNamingStepTimeAndNode) {

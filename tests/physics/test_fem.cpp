@@ -433,12 +433,28 @@ TEST(FemDerivatives, CombinedForceAndStiffnessEqualSeparateCalls) {
         hex_add_force(s.e, mode, lame, s.x, f1);
         hex_add_stiffness(s.e, mode, lame, s.x, exact, t1);
         hex_add_force_and_stiffness(s.e, mode, lame, s.x, exact, f2, t2);
-        EXPECT_EQ(std::memcmp(f1.data(), f2.data(), sizeof(double) * static_cast<std::size_t>(f1.size())), 0);
-        ASSERT_EQ(t1.size(), t2.size());
-        for (std::size_t k = 0; k < t1.size(); ++k) {
-          ASSERT_EQ(t1[k].row(), t2[k].row()) << k;
-          ASSERT_EQ(t1[k].col(), t2[k].col()) << k;
-          ASSERT_EQ(std::memcmp(&t1[k].value(), &t2[k].value(), sizeof(double)), 0) << k;
+        // The integrators also hand the rotations the energy found at x to
+        // the force and stiffness at the same x: the energy and every number
+        // after it must not change.
+        GaussRotations found;
+        found.fill(Mat3::Constant(std::numeric_limits<double>::quiet_NaN()));
+        const double energy = hex_energy(s.e, mode, lame, s.x);
+        const double energy_found = hex_energy(s.e, mode, lame, s.x, nullptr, &found);
+        const double energy_known = hex_energy(s.e, mode, lame, s.x, &found);
+        EXPECT_EQ(std::memcmp(&energy, &energy_found, sizeof(double)), 0);
+        EXPECT_EQ(std::memcmp(&energy, &energy_known, sizeof(double)), 0);
+        VecX f3 = VecX::Constant(s.x.size(), 0.25);
+        Triplets t3;
+        hex_add_force_and_stiffness(s.e, mode, lame, s.x, exact, f3, t3, &found);
+        for (const VecX* f : {&f2, &f3})
+          EXPECT_EQ(std::memcmp(f1.data(), f->data(), sizeof(double) * static_cast<std::size_t>(f1.size())), 0);
+        for (const Triplets* t : {&t2, &t3}) {
+          ASSERT_EQ(t1.size(), t->size());
+          for (std::size_t k = 0; k < t1.size(); ++k) {
+            ASSERT_EQ(t1[k].row(), (*t)[k].row()) << k;
+            ASSERT_EQ(t1[k].col(), (*t)[k].col()) << k;
+            ASSERT_EQ(std::memcmp(&t1[k].value(), &(*t)[k].value(), sizeof(double)), 0) << k;
+          }
         }
       }
 }
