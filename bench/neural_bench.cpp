@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "engine/rtl_host_port.hpp"
 #include "hls/random_image.hpp"
@@ -39,14 +40,26 @@ void BM_NeuralStep(benchmark::State& st) {
   else
     port = std::make_unique<lockworm::hls::HlsHostPort>();
   lockworm::hls::load(*port, *config, *state);
+  // With read_outputs, each step is followed by the reads the closed loop
+  // makes (engine/backend.cpp): every neuron's V and every muscle's theta.
+  const bool read_outputs = st.range(2) == 1;
+  std::vector<uint32_t> v(static_cast<std::size_t>(spec.neurons)), theta(static_cast<std::size_t>(spec.muscles));
   uint64_t cycles = 0;
-  for (auto _ : st) cycles += port->step();
-  st.SetLabel(std::string(rtl ? "rtl/" : "hls/") + kNetworkNames[st.range(1)]);
+  for (auto _ : st) {
+    cycles += port->step();
+    if (read_outputs) {
+      port->read_block(lockworm::hls::address(lockworm::hls::kRegionV, 0), v);
+      port->read_block(lockworm::hls::address(lockworm::hls::kRegionTheta, 0), theta);
+      benchmark::DoNotOptimize(v.data());
+      benchmark::DoNotOptimize(theta.data());
+    }
+  }
+  st.SetLabel(std::string(rtl ? "rtl/" : "hls/") + kNetworkNames[st.range(1)] + (read_outputs ? "/read" : ""));
   st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
   st.counters["cycles/step"] = static_cast<double>(cycles) / static_cast<double>(st.iterations());
   if (rtl) st.counters["cycles/s"] = benchmark::Counter(static_cast<double>(cycles), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_NeuralStep)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NeuralStep)->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -27,6 +27,7 @@ FixedPointBackend::FixedPointBackend(std::string name, std::unique_ptr<hls::Host
     v_words_[static_cast<std::size_t>(i)] =
         v_bits(formats_, image.state->v[i]) | (uint32_t{image.state->on[i]} << formats_.v_width());
   theta_words_.assign(static_cast<std::size_t>(muscles_), 0);
+  theta_raw_.assign(static_cast<std::size_t>(muscles_), 0);
 }
 
 void FixedPointBackend::set_drive(int neuron, double mV) {
@@ -51,11 +52,10 @@ void FixedPointBackend::set_drive(int neuron, double mV) {
 
 void FixedPointBackend::step() {
   cycles_ = port_->step();
-  for (int i = 0; i < neurons_; ++i)
-    v_words_[static_cast<std::size_t>(i)] = port_->read(hls::address(hls::kRegionV, static_cast<uint32_t>(i)));
-  for (int m = 0; m < muscles_; ++m)
-    theta_words_[static_cast<std::size_t>(m)] = hls::sign_extend(
-        port_->read(hls::address(hls::kRegionTheta, static_cast<uint32_t>(m))), formats_.k_width());
+  port_->read_block(hls::address(hls::kRegionV, 0), v_words_);
+  port_->read_block(hls::address(hls::kRegionTheta, 0), theta_raw_);
+  for (std::size_t m = 0; m < theta_raw_.size(); ++m)
+    theta_words_[m] = hls::sign_extend(theta_raw_[m], formats_.k_width());
 }
 
 double FixedPointBackend::potential_mV(int neuron) const {

@@ -104,6 +104,7 @@ class FixedPointBackend final : public NeuralBackend {
   std::vector<int32_t> drive_;       // V words last written
   std::vector<uint32_t> v_words_;    // after the last step
   std::vector<int32_t> theta_words_;  // sign-extended
+  std::vector<uint32_t> theta_raw_;   // as read: the low KWidth bits
   uint32_t cycles_ = 0;
   int64_t saturations_ = 0;
 };

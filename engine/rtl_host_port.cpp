@@ -3,6 +3,7 @@
 #include <verilated.h>
 #include <verilated_fst_c.h>
 
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,10 @@ class RtlModel {
   // Rising edges with these pins while busy_o, at most `budget`; returns how
   // many.
   virtual uint64_t clock_while_busy(const Pins& pins, uint64_t budget) = 0;
+  // One read per rising edge at pins.addr, pins.addr + 1, ... (req set, we
+  // clear), each word taken as it settles after its edge; false if a read
+  // returned no rvalid.
+  virtual bool read_burst(Pins pins, std::span<uint32_t> out) = 0;
   virtual bool rvalid() const = 0;
   virtual uint32_t rdata() const = 0;
   virtual bool busy() const = 0;
@@ -64,6 +69,16 @@ class ModelOf final : public RtlModel {
     uint64_t n = 0;
     for (; n < budget && top_.busy_o != 0; ++n) edge();
     return n;
+  }
+  bool read_burst(Pins pins, std::span<uint32_t> out) override {
+    for (uint32_t& word : out) {
+      set(pins);
+      edge();
+      if (top_.host_rvalid_o == 0) return false;
+      word = top_.host_rdata_o;
+      ++pins.addr;
+    }
+    return true;
   }
   bool rvalid() const override { return top_.host_rvalid_o != 0; }
   uint32_t rdata() const override { return top_.host_rdata_o; }
@@ -176,6 +191,22 @@ uint32_t RtlHostPort::read(uint32_t addr) {
   pins_.req = 0;
   if (!top_->rvalid()) throw std::logic_error("lw_engine: host read returned no rvalid");
   return top_->rdata();
+}
+
+// The same bus reads as read() each, back to back; with no waveform being
+// written the loop runs inside the model, one call for the whole block.
+void RtlHostPort::read_block(uint32_t first, std::span<uint32_t> out) {
+  if (trace_ && tracing_) {
+    HostPort::read_block(first, out);
+    return;
+  }
+  Pins pins = pins_;
+  pins.req = 1;
+  pins.we = 0;
+  pins.addr = first;
+  const bool valid = top_->read_burst(pins, out);
+  cycles_ += out.size();
+  if (!valid) throw std::logic_error("lw_engine: host read returned no rvalid");
 }
 
 uint32_t RtlHostPort::step() {

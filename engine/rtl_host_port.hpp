@@ -55,6 +55,7 @@ class RtlHostPort final : public hls::HostPort {
 
   void write(uint32_t addr, uint32_t data) override;
   uint32_t read(uint32_t addr) override;
+  void read_block(uint32_t first, std::span<uint32_t> out) override;
   uint32_t step() override;
 
   uint64_t cycles() const { return cycles_; }  // clock cycles simulated since construction

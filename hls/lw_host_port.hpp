@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -21,6 +22,11 @@ class HostPort {
   virtual ~HostPort() = default;
   virtual void write(uint32_t addr, uint32_t data) = 0;
   virtual uint32_t read(uint32_t addr) = 0;
+  // Reads out.size() consecutive words from `first`: the same bus reads as
+  // one read() each, which an implementation may issue back to back.
+  virtual void read_block(uint32_t first, std::span<uint32_t> out) {
+    for (std::size_t k = 0; k < out.size(); ++k) out[k] = read(first + static_cast<uint32_t>(k));
+  }
   // Pulses start and returns once done rises; the result is the number of
   // cycles the engine was busy (for the HLS model: the documented formula).
   // Throws EngineHangError if done does not rise within the cycle budget.

@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "engine/rtl_host_port.hpp"
 #include "hls/random_image.hpp"
@@ -51,6 +52,14 @@ void expect_equivalent(const Case& c, const engine::RtlOptions& rtl_options = {}
     ASSERT_EQ(got.size(), want.size());
     for (std::size_t i = 0; i < want.size(); ++i)
       ASSERT_EQ(got[i], want[i]) << c.name << ": output word " << i << " at step " << step;
+    // The closed loop reads V and theta as two back-to-back blocks
+    // (engine/backend.cpp): the same words as one read each.
+    std::vector<uint32_t> v(static_cast<std::size_t>(c.spec.neurons)), theta(static_cast<std::size_t>(c.spec.muscles));
+    rtl.read_block(address(hls::kRegionV, 0), v);
+    rtl.read_block(address(hls::kRegionTheta, 0), theta);
+    for (std::size_t i = 0; i < v.size(); ++i) ASSERT_EQ(v[i], want[i]) << c.name << ": block V " << i;
+    for (std::size_t m = 0; m < theta.size(); ++m)
+      ASSERT_EQ(theta[m], want[v.size() + m]) << c.name << ": block theta " << m;
   }
 }
 
@@ -205,6 +214,26 @@ TEST(EngineHostPort, IdentityCapacitiesAndAccessErrors) {
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusDone);
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegSteps)), 1u);
   }
+}
+
+// A block read is one bus read per word, each one clock cycle, whether it
+// runs inside the model or (with a waveform) one read() at a time; past a
+// region's end it reads zeros and raises the access error like read().
+TEST(EngineHostPort, BlockReadsAreOneBusReadPerWord) {
+  const auto path = std::filesystem::temp_directory_path() / "lockworm_test_block_read.fst";
+  engine::RtlOptions traced;
+  traced.trace_fst = path.string();
+  engine::RtlHostPort fast, slow(traced);
+  for (engine::RtlHostPort* rtl : {&fast, &slow}) {
+    for (uint32_t i = 0; i < 4; ++i) rtl->write(address(hls::kRegionTheta, hls::kMaxMuscles - 4 + i), 0x100u + i);
+    std::vector<uint32_t> words(6, 0xDEADu);
+    const uint64_t before = rtl->cycles();
+    rtl->read_block(address(hls::kRegionTheta, hls::kMaxMuscles - 4), words);
+    EXPECT_EQ(rtl->cycles() - before, words.size());
+    EXPECT_EQ(words, (std::vector<uint32_t>{0x100u, 0x101u, 0x102u, 0x103u, 0u, 0u}));
+    EXPECT_EQ(rtl->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusAccessError);
+  }
+  std::filesystem::remove(path);
 }
 
 // Tracing is observation only: the same vectors with an FST waveform give the
