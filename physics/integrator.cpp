@@ -1,6 +1,5 @@
 #include "physics/integrator.hpp"
 
-#include <cstring>
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cmath>
@@ -29,35 +28,24 @@ class SystemPattern {
   // Builds A from the triplets; returns true when the pattern was new.
   bool assemble(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt,
                 SparseMatrix& a) {
-    if (matches(mass, damping, stiffness)) {
+    if (mass.size() + damping.size() + stiffness.size() == rows_.size()) {
       double* value = a.valuePtr();
       std::size_t k = 0;
-      add(mass, 1.0, value, k);
-      add(damping, dt, value, k);
-      add(stiffness, dt * dt, value, k);
-      return false;
+      if (add(mass, 1.0, value, k) && add(damping, dt, value, k) && add(stiffness, dt * dt, value, k)) return false;
     }
-    rebuild(mass, damping, stiffness, dt, a);
+    rebuild(mass, damping, stiffness, dt, a);  // replaces any values added before a mismatch
     return true;
   }
 
  private:
-  bool matches(const Triplets& mass, const Triplets& damping, const Triplets& stiffness) const {
-    if (mass.size() + damping.size() + stiffness.size() != rows_.size()) return false;
-    std::size_t k = 0;
-    for (const Triplets* list : {&mass, &damping, &stiffness})
-      for (const Triplet& t : *list) {
-        if (t.row() != rows_[k] || t.col() != cols_[k]) return false;
-        ++k;
-      }
-    return true;
-  }
-
-  // slot_ >= 0: add to that entry; slot_ < 0: first contribution to entry
-  // ~slot_, assigned (not added to a zero, so that even the sign of a zero
-  // matches setFromTriplets).
-  void add(const Triplets& list, double scale, double* value, std::size_t& k) const {
+  // Adds the triplets' values while each one's position follows the pattern
+  // (checked in the same pass, one read of the triplets); false at the first
+  // that does not. slot_ >= 0: add to that entry; slot_ < 0: first
+  // contribution to entry ~slot_, assigned (not added to a zero, so that
+  // even the sign of a zero matches setFromTriplets).
+  bool add(const Triplets& list, double scale, double* value, std::size_t& k) const {
     for (const Triplet& t : list) {
+      if (t.row() != rows_[k] || t.col() != cols_[k]) return false;
       const int s = slot_[k++];
       const double v = scale * t.value();  // exact for scale 1 (the masses)
       if (s >= 0)
@@ -65,6 +53,7 @@ class SystemPattern {
       else
         value[~s] = v;
     }
+    return true;
   }
 
   void rebuild(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt,
