@@ -23,16 +23,20 @@ namespace {
 // come in the same order. So setFromTriplets runs once; afterwards each
 // triplet's value is added into its slot of A's value array, in triplet order
 // exactly as setFromTriplets sums duplicates, so A is the same to the bit.
+// With lower_only, A holds only its lower triangle (row >= col), all that
+// the sparse LDL^T reads of a symmetric matrix: half the values to add, and
+// each stored one the same as in the full A.
 class SystemPattern {
  public:
   // Builds A from the triplets; returns true when the pattern was new.
-  bool assemble(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt,
+  bool assemble(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt, bool lower_only,
                 SparseMatrix& a) {
-    if (mass.size() + damping.size() + stiffness.size() == rows_.size()) {
+    if (lower_only == lower_only_ && mass.size() + damping.size() + stiffness.size() == rows_.size()) {
       double* value = a.valuePtr();
       std::size_t k = 0;
       if (add(mass, 1.0, value, k) && add(damping, dt, value, k) && add(stiffness, dt * dt, value, k)) return false;
     }
+    lower_only_ = lower_only;
     rebuild(mass, damping, stiffness, dt, a);  // replaces any values added before a mismatch
     return true;
   }
@@ -40,9 +44,10 @@ class SystemPattern {
  private:
   // Adds the triplets' values while each one's position follows the pattern
   // (checked in the same pass, one read of the triplets); false at the first
-  // that does not. slot_ >= 0: add to that entry; slot_ < 0: first
-  // contribution to entry ~slot_, assigned (not added to a zero, so that
-  // even the sign of a zero matches setFromTriplets).
+  // that does not. slot_ >= 0: add to that entry; kNotStored: above the
+  // diagonal of a lower-only A; otherwise the first contribution to entry
+  // ~slot_, assigned (not added to a zero, so that even the sign of a zero
+  // matches setFromTriplets).
   bool add(const Triplets& list, double scale, double* value, std::size_t& k) const {
     for (const Triplet& t : list) {
       if (t.row() != rows_[k] || t.col() != cols_[k]) return false;
@@ -50,11 +55,13 @@ class SystemPattern {
       const double v = scale * t.value();  // exact for scale 1 (the masses)
       if (s >= 0)
         value[s] += v;
-      else
+      else if (s != kNotStored)
         value[~s] = v;
     }
     return true;
   }
+
+  static constexpr int kNotStored = std::numeric_limits<int>::min();
 
   void rebuild(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt,
                SparseMatrix& a) {
@@ -70,14 +77,20 @@ class SystemPattern {
       rows_.push_back(t.row());
       cols_.push_back(t.col());
     }
+    if (lower_only_)
+      all.erase(std::remove_if(all.begin(), all.end(), [](const Triplet& t) { return t.row() < t.col(); }), all.end());
     a.resize(n, n);
     a.setFromTriplets(all.begin(), all.end());
     a.makeCompressed();
-    slot_.resize(all.size());
+    slot_.resize(rows_.size());
     std::vector<bool> seen(static_cast<std::size_t>(a.nonZeros()), false);
     const int* outer = a.outerIndexPtr();
     const int* inner = a.innerIndexPtr();
-    for (std::size_t k = 0; k < all.size(); ++k) {
+    for (std::size_t k = 0; k < rows_.size(); ++k) {
+      if (lower_only_ && rows_[k] < cols_[k]) {
+        slot_[k] = kNotStored;
+        continue;
+      }
       const int* begin = inner + outer[cols_[k]];
       const int* end = inner + outer[cols_[k] + 1];
       const int s = static_cast<int>(std::lower_bound(begin, end, rows_[k]) - inner);
@@ -87,6 +100,7 @@ class SystemPattern {
   }
 
   std::vector<int> rows_, cols_, slot_;
+  bool lower_only_ = false;
 };
 
 }  // namespace
@@ -235,7 +249,8 @@ void Stepper::step(State& s) {
       for (int i = 0; i < dofs; ++i) w.mass.emplace_back(i, i, m.mass()[i]);
     if (w.matrix.rows() != dofs) w.matrix.resize(dofs, dofs);
     // A new pattern (only ever the first step) needs a new analysis.
-    if (w.pattern.assemble(w.mass, w.forces.damping, w.forces.stiffness, dt, w.matrix)) w.analysed = false;
+    // CG multiplies by the whole of A; CHOLMOD reads its lower triangle.
+    if (w.pattern.assemble(w.mass, w.forces.damping, w.forces.stiffness, dt, direct, w.matrix)) w.analysed = false;
     // K v straight from the triplets: building K as a matrix costs more.
     w.kv.setZero(dofs);
     for (const Triplet& t : w.forces.stiffness) w.kv[t.row()] += t.value() * s.v[t.col()];
