@@ -1,9 +1,10 @@
 // Cost of one neural step on each engine implementation:
-//  - BM_NeuralStep/<backend>/<network>: one step of the HLS kernel (g++) or
-//    of the Verilator model of the RTL (every cycle simulated), for random
-//    networks of the motor-circuit's size, the full somatic connectome's size
-//    (282 neurons, 3228 neuron entries, 95 muscles, 552 muscle entries) and
-//    the engine's capacity.
+//  - BM_NeuralStep/<backend>/<network>/<reads>: one step of the HLS kernel
+//    (g++) or of the Verilator model of the RTL (every cycle simulated), for
+//    random networks of the motor-circuit's size, the full somatic
+//    connectome's size (282 neurons, 3228 neuron entries, 95 muscles, 552
+//    muscle entries) and the engine's capacity; with reads = 1 followed by
+//    the reads of every V and theta that the closed loop makes.
 // Counters: steps/s, and for the RTL the simulated cycles per second and the
 // cycles per step (which equal hls::step_cycles). Reproduce with
 //   build/bin/lockworm-bench --benchmark_filter=NeuralStep
