@@ -113,11 +113,17 @@ check "--keep summary keeps summary.json and scene.resolved.json only" \
   "[ \"\$(ls '$work/k/runs/0000' | tr '\n' ' ')\" = 'scene.resolved.json summary.json ' ]"
 
 # SIGTERM: the runs under way are stopped, no more start, the table says
-# so, the exit code is the signal's; nothing half-written is left.
-printf '{"scene": "%s", "duration_s": 3, "seeds": 4}' "$data/neural-short.json" >"$work/long.json"
+# so, the exit code is the signal's; nothing half-written is left. The runs
+# are a minute of simulated time each, and the signal comes once both have
+# staged their output folders, so it finds them running on a machine of
+# any speed (a fixed wait lost the race once the physics got faster).
+printf '{"scene": "%s", "duration_s": 60, "seeds": 4}' "$data/neural-short.json" >"$work/long.json"
 "$bin" sweep "$work/long.json" --out "$work/t" --jobs 2 >"$work/stdout" 2>&1 &
 sweep_pid=$!
-sleep 1
+for _ in $(seq 1 600); do
+  [ "$(ls -d "$work"/t/runs/*.partial 2>/dev/null | wc -l)" -ge 2 ] && break
+  sleep 0.05
+done
 kill -TERM $sweep_pid
 wait $sweep_pid
 check "a stopped sweep exits 128 + SIGTERM" "[ $? -eq 143 ]"
