@@ -123,9 +123,9 @@ struct Stepper::Workspace {
   VecX x_end, v_end;  // the step's end, for the energy guard
   // The hex elements' rotations at rotations_x: the energy guard finds them
   // at the step's end, which is where the next step starts, so its force,
-  // stiffness and starting energy need no polar decomposition of their own
-  // (they are a third of an implicit step's cost each). end_rotations
-  // receives the guard's until the step succeeds.
+  // stiffness and starting energy need no polar decomposition of their own.
+  // end_rotations receives the guard's until the step succeeds; a failed
+  // step leaves rotations as they were, valid for its unchanged state.
   HexRotations rotations, end_rotations;
   VecX rotations_x;
   bool rotations_valid = false;
