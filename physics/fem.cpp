@@ -329,7 +329,7 @@ namespace {
 // are the corotations of X's Gauss points already computed for the force
 // (corotate(F, full), as below).
 void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Mat38& X, bool full,
-                   const std::array<Corotation, 8>* rotations, Triplets& stiffness) {
+                   const std::array<Corotation, 8>* rotations, StiffnessBlocks& stiffness) {
   const double mu = lame.mu, lambda = lame.lambda;
 
   Eigen::Matrix<double, 24, 8> Z;
@@ -370,7 +370,7 @@ void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Ma
         blk = lambda * k1 + mu * K1.block<3, 3>(3 * b, 3 * a);
         blk.diagonal().array() += mu * k1.trace();
       }
-      add_block(stiffness, e.nodes[a], e.nodes[b], blk);
+      stiffness.add(e.nodes[a], e.nodes[b], blk);
     }
 }
 
@@ -379,15 +379,22 @@ void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Ma
 void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
                        Triplets& stiffness) {
   if (mode == FemMode::off) return;
-  add_stiffness(e, mode, lame, gather(e.nodes, x), exact && mode == FemMode::corotational, nullptr, stiffness);
+  TripletBlocks blocks(stiffness);
+  add_stiffness(e, mode, lame, gather(e.nodes, x), exact && mode == FemMode::corotational, nullptr, blocks);
 }
 
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
                                  VecX& f, Triplets& stiffness, const GaussRotations* known) {
+  TripletBlocks blocks(stiffness);
+  hex_add_force_and_stiffness(e, mode, lame, x, exact, f, blocks, known);
+}
+
+void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
+                                 VecX& f, StiffnessBlocks& stiffness, const GaussRotations* known) {
   if (mode == FemMode::off) return;
   if (mode != FemMode::corotational) {
     hex_add_force(e, mode, lame, x, f);
-    hex_add_stiffness(e, mode, lame, x, exact, stiffness);
+    add_stiffness(e, mode, lame, gather(e.nodes, x), false, nullptr, stiffness);
     return;
   }
   // hex_add_force and hex_add_stiffness, with one polar decomposition per

@@ -61,6 +61,13 @@ double spring_activation(const Model& model, const Spring& s, const VecX& theta)
 
 void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
                      ForceAssembly& out, const HexRotations* known) {
+  assemble_forces_but_hexes(model, x, v, theta, jacobians, out);
+  TripletBlocks stiffness(out.stiffness);
+  assemble_hex_forces(model, x, out.force, jacobians ? &stiffness : nullptr, known);
+}
+
+void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
+                               ForceAssembly& out) {
   const ModelParams& p = model.params();
   const int n = model.node_count();
   out.force.setZero(3 * n);
@@ -87,14 +94,18 @@ void assemble_forces(const Model& model, const VecX& x, const VecX& v, const Vec
   }
 
   if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, jacobians, out);
+}
 
+void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, StiffnessBlocks* stiffness,
+                         const HexRotations* known) {
+  const ModelParams& p = model.params();
   const std::vector<HexElement>& hexes = model.hexes();
   for (std::size_t k = 0; k < hexes.size(); ++k) {
-    if (jacobians)
-      hex_add_force_and_stiffness(hexes[k], p.fem, model.lame(), x, false, out.force, out.stiffness,
+    if (stiffness)
+      hex_add_force_and_stiffness(hexes[k], p.fem, model.lame(), x, false, force, *stiffness,
                                   known ? &(*known)[k] : nullptr);
     else
-      hex_add_force(hexes[k], p.fem, model.lame(), x, out.force);
+      hex_add_force(hexes[k], p.fem, model.lame(), x, force);
   }
 }
 

@@ -29,6 +29,18 @@ using HexRotations = std::vector<GaussRotations>;
 void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
                      ForceAssembly& out, const HexRotations* known = nullptr);
 
+// assemble_forces in its two parts, for a caller that takes the hex
+// elements' stiffness as blocks instead of triplets (the implicit stepper):
+// every force but the hex elements' (with jacobians, their triplets), then
+// the hex elements' forces, added to `force`, and with `stiffness` their
+// stiffness. assemble_forces is the first, then the second with the
+// stiffness as triplets appended to out.stiffness: the hex elements come
+// last in every output.
+void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
+                               ForceAssembly& out);
+void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, StiffnessBlocks* stiffness,
+                         const HexRotations* known = nullptr);
+
 // Conservative energy (springs, active muscles, FEM, gravity) and kinetic
 // energy. `known` and `found` as for hex_energy, for every element.
 double potential_energy(const Model& model, const VecX& x, const VecX& theta, const HexRotations* known = nullptr,

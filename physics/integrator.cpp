@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "physics/contact.hpp"
@@ -26,6 +28,13 @@ namespace {
 // With lower_only, A holds only its lower triangle (row >= col), all that
 // the sparse LDL^T reads of a symmetric matrix: half the values to add, and
 // each stored one the same as in the full A.
+//
+// From the second step on the hex elements' stiffness, the last and largest
+// part of the triplets (26 of 35 thousand on the default body), skips the
+// triplets: add_leading adds the triplets before it, and the blocks that
+// rest() returns add each hex entry to its slot, in the same order, and to
+// K v. Each stored value and each K v entry is then summed from the same
+// numbers in the same order as from the triplets.
 class SystemPattern {
  public:
   // Builds A from the triplets; returns true when the pattern was new.
@@ -39,6 +48,55 @@ class SystemPattern {
     lower_only_ = lower_only;
     rebuild(mass, damping, stiffness, dt, a);  // replaces any values added before a mismatch
     return true;
+  }
+
+  // Adds the triplets that come before the hex elements' `hex_entries`
+  // stiffness entries when A's pattern has the same storage and they follow
+  // it; false otherwise (assemble, given every triplet, then rebuilds: each
+  // slot's first contribution assigns, so values added here do not linger).
+  bool add_leading(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, std::size_t hex_entries,
+                   double dt, bool lower_only, SparseMatrix& a) {
+    if (lower_only != lower_only_ || mass.size() + damping.size() + stiffness.size() + hex_entries != rows_.size())
+      return false;
+    double* value = a.valuePtr();
+    std::size_t k = 0;
+    if (!(add(mass, 1.0, value, k) && add(damping, dt, value, k) && add(stiffness, dt * dt, value, k))) return false;
+    next_ = k;
+    return true;
+  }
+
+  // After add_leading: the hex elements' stiffness, block by block in
+  // assemble_forces' order, into A's values (times dt^2) and into kv += K v.
+  class Rest final : public StiffnessBlocks {
+   public:
+    Rest(const int* slot, const int* end, double* value, double scale, VecX& kv, const VecX& v)
+        : slot_(slot), end_(end), value_(value), scale_(scale), kv_(kv.data()), v_(v.data()) {}
+    void add(int a, int b, const Mat3& block) override {
+      if (end_ - slot_ < 9) throw std::logic_error("system matrix: more hex stiffness entries than its pattern holds");
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          const int s = *slot_++;
+          const double k = block(r, c);
+          const double v = scale_ * k;
+          if (s >= 0)
+            value_[s] += v;
+          else if (s != kNotStored)
+            value_[~s] = v;
+          kv_[3 * a + r] += k * v_[3 * b + c];
+        }
+    }
+    bool finished() const { return slot_ == end_; }
+
+   private:
+    const int* slot_;
+    const int* end_;
+    double* value_;
+    double scale_;
+    double* kv_;
+    const double* v_;
+  };
+  Rest rest(double dt, SparseMatrix& a, VecX& kv, const VecX& v) const {
+    return Rest(slot_.data() + next_, slot_.data() + slot_.size(), a.valuePtr(), dt * dt, kv, v);
   }
 
  private:
@@ -101,6 +159,7 @@ class SystemPattern {
 
   std::vector<int> rows_, cols_, slot_;
   bool lower_only_ = false;
+  std::size_t next_ = 0;  // add_leading's end: the first hex entry
 };
 
 }  // namespace
@@ -109,6 +168,10 @@ struct Stepper::Workspace {
   ForceAssembly forces;
   Triplets mass;  // M as triplets, the first part of A's pattern
   SystemPattern pattern;
+  // How many stiffness entries the hex elements gave when the pattern was
+  // built from triplets; unset until then. With it, the hex elements' go
+  // straight into the matrix (SystemPattern::rest).
+  std::optional<std::size_t> hex_entries;
   SparseMatrix matrix;
   // Free motion (implicit-euler-cholmod), and the contact operator of both
   // implicit integrators.
@@ -224,7 +287,24 @@ void Stepper::step(State& s) {
     rotations = &w.rotations;
     s.energy_scale = std::max(s.energy_scale, energy_start - gravity_energy(m, s.x));
   }
-  assemble_forces(m, s.x, s.v, s.theta, implicit, w.forces, rotations);
+  // Every force but the hex elements'. Their stiffness goes straight into
+  // A once A's pattern is known, otherwise it is appended as triplets.
+  assemble_forces_but_hexes(m, s.x, s.v, s.theta, implicit, w.forces);
+  bool hexes_in_matrix = false;
+  if (implicit && w.hex_entries &&
+      w.pattern.add_leading(w.mass, w.forces.damping, w.forces.stiffness, *w.hex_entries, dt, direct, w.matrix)) {
+    w.kv.setZero(dofs);
+    for (const Triplet& t : w.forces.stiffness) w.kv[t.row()] += t.value() * s.v[t.col()];
+    SystemPattern::Rest rest = w.pattern.rest(dt, w.matrix, w.kv, s.v);
+    assemble_hex_forces(m, s.x, w.forces.force, &rest, rotations);
+    if (!rest.finished()) throw std::logic_error("system matrix: fewer hex stiffness entries than its pattern holds");
+    hexes_in_matrix = true;
+  } else {
+    const std::size_t leading = w.forces.stiffness.size();
+    TripletBlocks triplets(w.forces.stiffness);
+    assemble_hex_forces(m, s.x, w.forces.force, implicit ? &triplets : nullptr, rotations);
+    if (implicit) w.hex_entries = w.forces.stiffness.size() - leading;
+  }
 
   // Free motion: A dv = rhs.
   VecX& dv = w.dv;
@@ -245,15 +325,17 @@ void Stepper::step(State& s) {
     dv = dt * w.forces.force.cwiseQuotient(m.mass());
     s.linear_iterations = 0;
   } else {
-    if (w.mass.empty())
-      for (int i = 0; i < dofs; ++i) w.mass.emplace_back(i, i, m.mass()[i]);
-    if (w.matrix.rows() != dofs) w.matrix.resize(dofs, dofs);
-    // A new pattern (only ever the first step) needs a new analysis.
-    // CG multiplies by the whole of A; CHOLMOD reads its lower triangle.
-    if (w.pattern.assemble(w.mass, w.forces.damping, w.forces.stiffness, dt, direct, w.matrix)) w.analysed = false;
-    // K v straight from the triplets: building K as a matrix costs more.
-    w.kv.setZero(dofs);
-    for (const Triplet& t : w.forces.stiffness) w.kv[t.row()] += t.value() * s.v[t.col()];
+    if (!hexes_in_matrix) {
+      if (w.mass.empty())
+        for (int i = 0; i < dofs; ++i) w.mass.emplace_back(i, i, m.mass()[i]);
+      if (w.matrix.rows() != dofs) w.matrix.resize(dofs, dofs);
+      // A new pattern (only ever the first step) needs a new analysis.
+      // CG multiplies by the whole of A; CHOLMOD reads its lower triangle.
+      if (w.pattern.assemble(w.mass, w.forces.damping, w.forces.stiffness, dt, direct, w.matrix)) w.analysed = false;
+      // K v straight from the triplets: building K as a matrix costs more.
+      w.kv.setZero(dofs);
+      for (const Triplet& t : w.forces.stiffness) w.kv[t.row()] += t.value() * s.v[t.col()];
+    }
     w.rhs = dt * (w.forces.force - dt * w.kv);
     if (direct) {
       factor();

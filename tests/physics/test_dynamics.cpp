@@ -265,9 +265,20 @@ TEST(Determinism, TwoRunsGiveBitIdenticalStates) {
 // step for the next one. A state moved between steps (a checkpoint restored,
 // a test's nudge) must be stepped from where it is, exactly as a new stepper
 // would step it. No floor, so no contact warm start carries over either.
-TEST(Determinism, AStateMovedBetweenStepsIsSteppedFromWhereItIs) {
+// The new stepper's first step also builds its system matrix from triplets,
+// where the other, from its second step on, adds the hex elements'
+// stiffness straight into the matrix: the two must agree to the bit, with
+// either implicit integrator.
+class SteppedFromWhereItIs : public ::testing::TestWithParam<lp::IntegratorKind> {};
+
+INSTANTIATE_TEST_SUITE_P(Determinism, SteppedFromWhereItIs,
+                         ::testing::Values(lp::IntegratorKind::implicit_euler_cholmod,
+                                           lp::IntegratorKind::implicit_euler_cg));
+
+TEST_P(SteppedFromWhereItIs, AStateMovedBetweenStepsIsSteppedFromWhereItIs) {
   lp::ModelParams p;
   p.floor = false;
+  p.integrator = GetParam();
   ASSERT_EQ(p.fem, lp::FemMode::corotational);
   const lp::Model m = lp::Model::worm(p);
   lp::SineDriverParams drive;
