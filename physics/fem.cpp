@@ -329,7 +329,7 @@ namespace {
 // are the corotations of X's Gauss points already computed for the force
 // (corotate(F, full), as below).
 void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Mat38& X, bool full,
-                   const std::array<Corotation, 8>* rotations, StiffnessBlocks& stiffness) {
+                   const std::array<Corotation, 8>* rotations, JacobianBlocks& stiffness) {
   const double mu = lame.mu, lambda = lame.lambda;
 
   Eigen::Matrix<double, 24, 8> Z;
@@ -390,7 +390,7 @@ void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& 
 }
 
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, StiffnessBlocks& stiffness, const GaussRotations* known) {
+                                 VecX& f, JacobianBlocks& stiffness, const GaussRotations* known) {
   if (mode == FemMode::off) return;
   if (mode != FemMode::corotational) {
     hex_add_force(e, mode, lame, x, f);

@@ -69,28 +69,6 @@ void hex_add_force(const HexElement& e, FemMode mode, const Lame& lame, const Ve
 void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
                        Triplets& stiffness);
 
-// Where an element's stiffness goes, one 3x3 block at a time: the rows of
-// node a and the columns of node b. Triplets append each block's nine
-// entries row by row (add_block); the implicit stepper adds them straight
-// into its system matrix, in the same order, without the triplets.
-class StiffnessBlocks {
- public:
-  virtual void add(int a, int b, const Mat3& block) = 0;
-
- protected:
-  ~StiffnessBlocks() = default;
-};
-
-// StiffnessBlocks as triplets.
-class TripletBlocks final : public StiffnessBlocks {
- public:
-  explicit TripletBlocks(Triplets& out) : out_(out) {}
-  void add(int a, int b, const Mat3& block) override { add_block(out_, a, b, block); }
-
- private:
-  Triplets& out_;
-};
-
 // hex_add_force then hex_add_stiffness, the same results for less work (the
 // corotational law's polar decompositions are shared). With `known` (the
 // rotations at x, see hex_energy) and exact = false, none is computed.
@@ -98,6 +76,6 @@ void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& 
                                  VecX& f, Triplets& stiffness, const GaussRotations* known = nullptr);
 // The same with the stiffness as blocks, in the order the triplets get them.
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, StiffnessBlocks& stiffness, const GaussRotations* known = nullptr);
+                                 VecX& f, JacobianBlocks& stiffness, const GaussRotations* known = nullptr);
 
 }  // namespace lockworm::physics

@@ -31,7 +31,7 @@ BiphasicLaw muscle_law(const Model& m, const Spring& s, double activation) {
 // halfway to its neighbours, shared by its nodes. The axis t of a ring is taken
 // from its neighbours' centres at the start of the step and held fixed over it,
 // so the drag is linear in v and its Jacobian D is exact for the step.
-void add_drag(const Model& model, const VecX& x, const VecX& v, bool jacobians, ForceAssembly& out) {
+void add_drag(const Model& model, const VecX& x, const VecX& v, VecX& force, JacobianBlocks* damping) {
   const ModelParams& p = model.params();
   const auto& rings = model.geometry().rings;
   const std::vector<Vec3> centres = ring_centres(model, x);
@@ -46,10 +46,18 @@ void add_drag(const Model& model, const VecX& x, const VecX& v, bool jacobians, 
     const Mat3 along = t * t.transpose();
     const Mat3 d = share * (p.drag_tangential * along + p.drag_normal * (Mat3::Identity() - along));
     for (int id : ids) {
-      out.force.segment<3>(3 * id) -= d * node(v, id);
-      if (jacobians) add_block(out.damping, id, id, d);
+      force.segment<3>(3 * id) -= d * node(v, id);
+      if (damping) damping->add(id, id, d);
     }
   }
+}
+
+// A spring's stiffness: its passive law's, then a muscle's active law's.
+void add_spring_stiffness(const Model& model, const Spring& s, const VecX& x, const VecX& theta,
+                          JacobianBlocks& stiffness) {
+  spring_add_stiffness(passive_law(model, s), x, s.a, s.b, true, stiffness);
+  if (is_muscle(s))
+    spring_add_stiffness(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b, true, stiffness);
 }
 
 }  // namespace
@@ -61,42 +69,41 @@ double spring_activation(const Model& model, const Spring& s, const VecX& theta)
 
 void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
                      ForceAssembly& out, const HexRotations* known) {
-  assemble_forces_but_hexes(model, x, v, theta, jacobians, out);
-  TripletBlocks stiffness(out.stiffness);
+  out.stiffness.clear();
+  out.damping.clear();
+  TripletBlocks damping(out.damping), stiffness(out.stiffness);
+  assemble_forces_but_hexes(model, x, v, theta, out.force, jacobians ? &damping : nullptr,
+                            jacobians ? &stiffness : nullptr);
   assemble_hex_forces(model, x, out.force, jacobians ? &stiffness : nullptr, known);
 }
 
-void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
-                               ForceAssembly& out) {
+void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v, const VecX& theta, VecX& force,
+                               JacobianBlocks* damping, JacobianBlocks* stiffness) {
   const ModelParams& p = model.params();
   const int n = model.node_count();
-  out.force.setZero(3 * n);
-  out.stiffness.clear();
-  out.damping.clear();
+  force.setZero(3 * n);
 
-  for (int i = 0; i < n; ++i) out.force.segment<3>(3 * i) += model.mass()[3 * i] * p.gravity;
+  for (int i = 0; i < n; ++i) force.segment<3>(3 * i) += model.mass()[3 * i] * p.gravity;
 
   for (const Spring& s : model.geometry().springs) {
     const BiphasicLaw passive = passive_law(model, s);
     const double c = damping_of(model, s);
-    spring_add_force(passive, x, s.a, s.b, out.force);
-    damper_add_force(c, x, v, s.a, s.b, out.force);
-    if (jacobians) {
-      spring_add_stiffness(passive, x, s.a, s.b, true, out.stiffness);
-      damper_add_jacobian(c, x, s.a, s.b, out.damping);
-    }
-    if (is_muscle(s)) {
-      // Added even when inactive so the sparsity pattern stays fixed.
-      const BiphasicLaw active = muscle_law(model, s, spring_activation(model, s, theta));
-      spring_add_force(active, x, s.a, s.b, out.force);
-      if (jacobians) spring_add_stiffness(active, x, s.a, s.b, true, out.stiffness);
-    }
+    spring_add_force(passive, x, s.a, s.b, force);
+    damper_add_force(c, x, v, s.a, s.b, force);
+    if (damping) damper_add_jacobian(c, x, s.a, s.b, *damping);
+    // Added even when inactive so the sparsity pattern stays fixed.
+    if (is_muscle(s)) spring_add_force(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b, force);
+    if (stiffness) add_spring_stiffness(model, s, x, theta, *stiffness);
   }
 
-  if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, jacobians, out);
+  if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, force, damping);
 }
 
-void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, StiffnessBlocks* stiffness,
+void add_stiffness_but_hexes(const Model& model, const VecX& x, const VecX& theta, JacobianBlocks& stiffness) {
+  for (const Spring& s : model.geometry().springs) add_spring_stiffness(model, s, x, theta, stiffness);
+}
+
+void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, JacobianBlocks* stiffness,
                          const HexRotations* known) {
   const ModelParams& p = model.params();
   const std::vector<HexElement>& hexes = model.hexes();

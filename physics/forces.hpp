@@ -29,16 +29,20 @@ using HexRotations = std::vector<GaussRotations>;
 void assemble_forces(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
                      ForceAssembly& out, const HexRotations* known = nullptr);
 
-// assemble_forces in its two parts, for a caller that takes the hex
-// elements' stiffness as blocks instead of triplets (the implicit stepper):
-// every force but the hex elements' (with jacobians, their triplets), then
-// the hex elements' forces, added to `force`, and with `stiffness` their
-// stiffness. assemble_forces is the first, then the second with the
-// stiffness as triplets appended to out.stiffness: the hex elements come
-// last in every output.
-void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v, const VecX& theta, bool jacobians,
-                               ForceAssembly& out);
-void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, StiffnessBlocks* stiffness,
+// assemble_forces in parts, for a caller that takes the Jacobians as blocks
+// instead of triplets (the implicit stepper adds them straight into its
+// system matrix). assemble_forces_but_hexes sets `force` to every force but
+// the hex elements' and gives the springs' and the drag's damping blocks
+// and (with `stiffness`) the springs' stiffness blocks; assemble_hex_forces
+// adds the hex elements' forces and stiffness blocks, which come last in
+// every output. add_stiffness_but_hexes gives the stiffness blocks of
+// assemble_forces_but_hexes alone, for a caller that must take every
+// damping block before any stiffness block. assemble_forces is the first
+// and then the second, with triplets.
+void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v, const VecX& theta, VecX& force,
+                               JacobianBlocks* damping, JacobianBlocks* stiffness);
+void add_stiffness_but_hexes(const Model& model, const VecX& x, const VecX& theta, JacobianBlocks& stiffness);
+void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, JacobianBlocks* stiffness,
                          const HexRotations* known = nullptr);
 
 // Conservative energy (springs, active muscles, FEM, gravity) and kinetic

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -21,91 +20,88 @@ namespace lockworm::physics {
 namespace {
 
 // The system matrix A = M + dt D + dt^2 K has the same pattern every step
-// (the force assembly keeps zeros and inactive muscles), and its triplets
-// come in the same order. So setFromTriplets runs once; afterwards each
-// triplet's value is added into its slot of A's value array, in triplet order
-// exactly as setFromTriplets sums duplicates, so A is the same to the bit.
-// With lower_only, A holds only its lower triangle (row >= col), all that
-// the sparse LDL^T reads of a symmetric matrix: half the values to add, and
-// each stored one the same as in the full A.
-//
-// From the second step on the hex elements' stiffness, the last and largest
-// part of the triplets (26 of 35 thousand on the default body), skips the
-// triplets: add_leading adds the triplets before it, and the blocks that
-// rest() returns add each hex entry to its slot, in the same order, and to
-// K v. Each stored value and each K v entry is then summed from the same
-// numbers in the same order as from the triplets.
+// (the force assembly keeps zeros and inactive muscles), and its entries
+// come in the same order. So setFromTriplets runs once, on the first step's
+// triplets. From then on the Jacobians skip the triplets altogether (35,292
+// entries a step on the default body): the force assembly hands its blocks
+// to MatrixBlocks, which add each entry into its slot of A's value array, in
+// the order the triplets had and in which setFromTriplets sums duplicates,
+// the stiffness also into K v. Every damping entry is added before any
+// stiffness entry, as in the triplets, so each stored value and each K v
+// entry is summed from the same numbers in the same order: A is the same to
+// the bit. With lower_only, A holds only its lower triangle (row >= col),
+// all that the sparse LDL^T reads of a symmetric matrix: half the values to
+// add, and each stored one the same as in the full A.
 class SystemPattern {
  public:
-  // Builds A from the triplets; returns true when the pattern was new.
-  bool assemble(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt, bool lower_only,
-                SparseMatrix& a) {
-    if (lower_only == lower_only_ && mass.size() + damping.size() + stiffness.size() == rows_.size()) {
-      double* value = a.valuePtr();
-      std::size_t k = 0;
-      if (add(mass, 1.0, value, k) && add(damping, dt, value, k) && add(stiffness, dt * dt, value, k)) return false;
-    }
+  // Builds A and its pattern from the triplets.
+  void build(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt, bool lower_only,
+             SparseMatrix& a) {
     lower_only_ = lower_only;
-    rebuild(mass, damping, stiffness, dt, a);  // replaces any values added before a mismatch
-    return true;
+    rebuild(mass, damping, stiffness, dt, a);
+    damping_begin_ = mass.size();
+    stiffness_begin_ = mass.size() + damping.size();
   }
 
-  // Adds the triplets that come before the hex elements' `hex_entries`
-  // stiffness entries when A's pattern has the same storage and they follow
-  // it; false otherwise (assemble, given every triplet, then rebuilds: each
-  // slot's first contribution assigns, so values added here do not linger).
-  bool add_leading(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, std::size_t hex_entries,
-                   double dt, bool lower_only, SparseMatrix& a) {
-    if (lower_only != lower_only_ || mass.size() + damping.size() + stiffness.size() + hex_entries != rows_.size())
-      return false;
-    double* value = a.valuePtr();
-    std::size_t k = 0;
-    if (!(add(mass, 1.0, value, k) && add(damping, dt, value, k) && add(stiffness, dt * dt, value, k))) return false;
-    next_ = k;
-    return true;
-  }
+  // Whether A's pattern is built, with this storage, for the blocks.
+  bool takes_blocks(bool lower_only) const { return !rows_.empty() && lower_only == lower_only_; }
 
-  // After add_leading: the hex elements' stiffness, block by block in
-  // assemble_forces' order, into A's values (times dt^2) and into kv += K v.
-  class Rest final : public StiffnessBlocks {
+  // One part of A's entries as blocks: each entry times `scale` into its
+  // slot, and with kv, kv += K v. A block's first entry is checked against
+  // the pattern (a different node pair would be a different force
+  // assembly); the stepper checks that every entry came.
+  class MatrixBlocks final : public JacobianBlocks {
    public:
-    Rest(const int* slot, const int* end, double* value, double scale, VecX& kv, const VecX& v)
-        : slot_(slot), end_(end), value_(value), scale_(scale), kv_(kv.data()), v_(v.data()) {}
+    MatrixBlocks(const SystemPattern& pattern, std::size_t begin, std::size_t end, double scale, SparseMatrix& a,
+                 VecX* kv, const VecX& v)
+        : pattern_(pattern), k_(begin), end_(end), value_(a.valuePtr()), scale_(scale),
+          kv_(kv ? kv->data() : nullptr), v_(v.data()) {}
     void add(int a, int b, const Mat3& block) override {
-      if (end_ - slot_ < 9) throw std::logic_error("system matrix: more hex stiffness entries than its pattern holds");
+      if (end_ - k_ < 9 || pattern_.rows_[k_] != 3 * a || pattern_.cols_[k_] != 3 * b)
+        throw std::logic_error("system matrix: a Jacobian block outside the pattern built on the first step");
+      const int* slot = pattern_.slot_.data() + k_;
+      k_ += 9;
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) {
-          const int s = *slot_++;
+          const int s = *slot++;
           const double k = block(r, c);
-          const double v = scale_ * k;
+          const double v = scale_ * k;  // exact for scale 1 (the masses)
           if (s >= 0)
             value_[s] += v;
           else if (s != kNotStored)
             value_[~s] = v;
-          kv_[3 * a + r] += k * v_[3 * b + c];
+          if (kv_) kv_[3 * a + r] += k * v_[3 * b + c];
         }
     }
-    bool finished() const { return slot_ == end_; }
+    bool finished() const { return k_ == end_; }
 
    private:
-    const int* slot_;
-    const int* end_;
+    const SystemPattern& pattern_;
+    std::size_t k_, end_;
     double* value_;
     double scale_;
     double* kv_;
     const double* v_;
   };
-  Rest rest(double dt, SparseMatrix& a, VecX& kv, const VecX& v) const {
-    return Rest(slot_.data() + next_, slot_.data() + slot_.size(), a.valuePtr(), dt * dt, kv, v);
+
+  // After takes_blocks: assigns the masses, then returns the damping's and
+  // the stiffness's blocks, to be given in that order.
+  MatrixBlocks damping(const Triplets& mass, double dt, SparseMatrix& a, const VecX& v) const {
+    std::size_t k = 0;
+    if (!add(mass, 1.0, a.valuePtr(), k) || k != damping_begin_)
+      throw std::logic_error("system matrix: masses outside the pattern built on the first step");
+    return MatrixBlocks(*this, damping_begin_, stiffness_begin_, dt, a, nullptr, v);
+  }
+  MatrixBlocks stiffness(double dt, SparseMatrix& a, VecX& kv, const VecX& v) const {
+    return MatrixBlocks(*this, stiffness_begin_, rows_.size(), dt * dt, a, &kv, v);
   }
 
  private:
-  // Adds the triplets' values while each one's position follows the pattern
-  // (checked in the same pass, one read of the triplets); false at the first
-  // that does not. slot_ >= 0: add to that entry; kNotStored: above the
-  // diagonal of a lower-only A; otherwise the first contribution to entry
-  // ~slot_, assigned (not added to a zero, so that even the sign of a zero
-  // matches setFromTriplets).
+  // Adds the triplets' values (the masses) while each one's position follows
+  // the pattern; false at the first that does not. slot_ >= 0: add to that
+  // entry; kNotStored: above the diagonal of a lower-only A; otherwise the
+  // first contribution to entry ~slot_, assigned (not added to a zero, so
+  // that even the sign of a zero matches setFromTriplets).
   bool add(const Triplets& list, double scale, double* value, std::size_t& k) const {
     for (const Triplet& t : list) {
       if (t.row() != rows_[k] || t.col() != cols_[k]) return false;
@@ -159,7 +155,7 @@ class SystemPattern {
 
   std::vector<int> rows_, cols_, slot_;
   bool lower_only_ = false;
-  std::size_t next_ = 0;  // add_leading's end: the first hex entry
+  std::size_t damping_begin_ = 0, stiffness_begin_ = 0;  // where each part's entries start
 };
 
 }  // namespace
@@ -168,10 +164,6 @@ struct Stepper::Workspace {
   ForceAssembly forces;
   Triplets mass;  // M as triplets, the first part of A's pattern
   SystemPattern pattern;
-  // How many stiffness entries the hex elements gave when the pattern was
-  // built from triplets; unset until then. With it, the hex elements' go
-  // straight into the matrix (SystemPattern::rest).
-  std::optional<std::size_t> hex_entries;
   SparseMatrix matrix;
   // Free motion (implicit-euler-cholmod), and the contact operator of both
   // implicit integrators.
@@ -287,23 +279,22 @@ void Stepper::step(State& s) {
     rotations = &w.rotations;
     s.energy_scale = std::max(s.energy_scale, energy_start - gravity_energy(m, s.x));
   }
-  // Every force but the hex elements'. Their stiffness goes straight into
-  // A once A's pattern is known, otherwise it is appended as triplets.
-  assemble_forces_but_hexes(m, s.x, s.v, s.theta, implicit, w.forces);
-  bool hexes_in_matrix = false;
-  if (implicit && w.hex_entries &&
-      w.pattern.add_leading(w.mass, w.forces.damping, w.forces.stiffness, *w.hex_entries, dt, direct, w.matrix)) {
+  // The forces, and A = M + dt D + dt^2 K with K v. On the first step the
+  // Jacobians are triplets, from which A's pattern is built; from then on
+  // their blocks go straight into A: the damping first, then the stiffness,
+  // as in the triplets.
+  const bool blocks = implicit && w.pattern.takes_blocks(direct);
+  if (blocks) {
     w.kv.setZero(dofs);
-    for (const Triplet& t : w.forces.stiffness) w.kv[t.row()] += t.value() * s.v[t.col()];
-    SystemPattern::Rest rest = w.pattern.rest(dt, w.matrix, w.kv, s.v);
-    assemble_hex_forces(m, s.x, w.forces.force, &rest, rotations);
-    if (!rest.finished()) throw std::logic_error("system matrix: fewer hex stiffness entries than its pattern holds");
-    hexes_in_matrix = true;
+    SystemPattern::MatrixBlocks damping = w.pattern.damping(w.mass, dt, w.matrix, s.v);
+    SystemPattern::MatrixBlocks stiffness = w.pattern.stiffness(dt, w.matrix, w.kv, s.v);
+    assemble_forces_but_hexes(m, s.x, s.v, s.theta, w.forces.force, &damping, nullptr);
+    add_stiffness_but_hexes(m, s.x, s.theta, stiffness);
+    assemble_hex_forces(m, s.x, w.forces.force, &stiffness, rotations);
+    if (!damping.finished() || !stiffness.finished())
+      throw std::logic_error("system matrix: fewer Jacobian entries than the pattern built on the first step");
   } else {
-    const std::size_t leading = w.forces.stiffness.size();
-    TripletBlocks triplets(w.forces.stiffness);
-    assemble_hex_forces(m, s.x, w.forces.force, implicit ? &triplets : nullptr, rotations);
-    if (implicit) w.hex_entries = w.forces.stiffness.size() - leading;
+    assemble_forces(m, s.x, s.v, s.theta, implicit, w.forces, rotations);
   }
 
   // Free motion: A dv = rhs.
@@ -325,13 +316,14 @@ void Stepper::step(State& s) {
     dv = dt * w.forces.force.cwiseQuotient(m.mass());
     s.linear_iterations = 0;
   } else {
-    if (!hexes_in_matrix) {
+    if (!blocks) {
       if (w.mass.empty())
         for (int i = 0; i < dofs; ++i) w.mass.emplace_back(i, i, m.mass()[i]);
       if (w.matrix.rows() != dofs) w.matrix.resize(dofs, dofs);
       // A new pattern (only ever the first step) needs a new analysis.
       // CG multiplies by the whole of A; CHOLMOD reads its lower triangle.
-      if (w.pattern.assemble(w.mass, w.forces.damping, w.forces.stiffness, dt, direct, w.matrix)) w.analysed = false;
+      w.pattern.build(w.mass, w.forces.damping, w.forces.stiffness, dt, direct, w.matrix);
+      w.analysed = false;
       // K v straight from the triplets: building K as a matrix costs more.
       w.kv.setZero(dofs);
       for (const Triplet& t : w.forces.stiffness) w.kv[t.row()] += t.value() * s.v[t.col()];

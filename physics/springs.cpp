@@ -46,16 +46,21 @@ void spring_add_force(const BiphasicLaw& law, const VecX& x, int a, int b, VecX&
   f.segment<3>(3 * a) -= fb;
 }
 
-void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, Triplets& k) {
+void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, JacobianBlocks& k) {
   const Axis s = axis(x, a, b);
   const Mat3 uu = s.u * s.u.transpose();
   double geometric = s.length > 0.0 ? law.tension(s.length) / s.length : 0.0;
   if (definite) geometric = std::max(0.0, geometric);
   const Mat3 h = law.stiffness(s.length) * uu + geometric * (Mat3::Identity() - uu);
-  add_block(k, a, a, h);
-  add_block(k, b, b, h);
-  add_block(k, a, b, -h);
-  add_block(k, b, a, -h);
+  k.add(a, a, h);
+  k.add(b, b, h);
+  k.add(a, b, -h);
+  k.add(b, a, -h);
+}
+
+void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, Triplets& k) {
+  TripletBlocks blocks(k);
+  spring_add_stiffness(law, x, a, b, definite, blocks);
 }
 
 double damper_rayleigh(double c, const VecX& x, const VecX& v, int a, int b) {
@@ -71,13 +76,18 @@ void damper_add_force(double c, const VecX& x, const VecX& v, int a, int b, VecX
   f.segment<3>(3 * a) -= fb;
 }
 
-void damper_add_jacobian(double c, const VecX& x, int a, int b, Triplets& d) {
+void damper_add_jacobian(double c, const VecX& x, int a, int b, JacobianBlocks& d) {
   const Axis s = axis(x, a, b);
   const Mat3 h = c * s.u * s.u.transpose();
-  add_block(d, a, a, h);
-  add_block(d, b, b, h);
-  add_block(d, a, b, -h);
-  add_block(d, b, a, -h);
+  d.add(a, a, h);
+  d.add(b, b, h);
+  d.add(a, b, -h);
+  d.add(b, a, -h);
+}
+
+void damper_add_jacobian(double c, const VecX& x, int a, int b, Triplets& d) {
+  TripletBlocks blocks(d);
+  damper_add_jacobian(c, x, a, b, blocks);
 }
 
 }  // namespace lockworm::physics

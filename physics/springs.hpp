@@ -31,6 +31,7 @@ void spring_add_force(const BiphasicLaw& law, const VecX& x, int a, int b, VecX&
 // K += d2E/dx2. With definite = true the transverse (geometric) term of a
 // compressed spring is dropped so that K stays positive semi-definite, which
 // conjugate gradients needs; definite = false is the exact Hessian.
+void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, JacobianBlocks& k);
 void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, Triplets& k);
 
 // Dashpot along the spring (seed eq. 2): f_b = -c ((v_b - v_a) . u) u,
@@ -38,6 +39,7 @@ void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, b
 double damper_rayleigh(double c, const VecX& x, const VecX& v, int a, int b);
 void damper_add_force(double c, const VecX& x, const VecX& v, int a, int b, VecX& f);
 // D += -df/dv (the direction u is held fixed, the usual implicit treatment).
+void damper_add_jacobian(double c, const VecX& x, int a, int b, JacobianBlocks& d);
 void damper_add_jacobian(double c, const VecX& x, int a, int b, Triplets& d);
 
 }  // namespace lockworm::physics

@@ -28,4 +28,26 @@ inline void add_block(Triplets& out, int i, int j, const Mat3& block) {
       out.emplace_back(3 * i + r, 3 * j + c, block(r, c));
 }
 
+// Where a Jacobian goes, one 3x3 block at a time: the rows of node a and the
+// columns of node b. Triplets append each block's nine entries row by row
+// (add_block); the implicit stepper adds them straight into its system
+// matrix, in the same order, without the triplets.
+class JacobianBlocks {
+ public:
+  virtual void add(int a, int b, const Mat3& block) = 0;
+
+ protected:
+  ~JacobianBlocks() = default;
+};
+
+// JacobianBlocks as triplets.
+class TripletBlocks final : public JacobianBlocks {
+ public:
+  explicit TripletBlocks(Triplets& out) : out_(out) {}
+  void add(int a, int b, const Mat3& block) override { add_block(out_, a, b, block); }
+
+ private:
+  Triplets& out_;
+};
+
 }  // namespace lockworm::physics
