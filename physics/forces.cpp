@@ -52,7 +52,9 @@ void add_drag(const Model& model, const VecX& x, const VecX& v, VecX& force, Jac
   }
 }
 
-// A spring's stiffness: its passive law's, then a muscle's active law's.
+// A spring's stiffness: its passive law's, then a muscle's active law's,
+// added even when the muscle is inactive so that the sparsity pattern stays
+// fixed.
 void add_spring_stiffness(const Model& model, const Spring& s, const VecX& x, const VecX& theta,
                           JacobianBlocks& stiffness) {
   spring_add_stiffness(passive_law(model, s), x, s.a, s.b, true, stiffness);
@@ -91,7 +93,6 @@ void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v,
     spring_add_force(passive, x, s.a, s.b, force);
     damper_add_force(c, x, v, s.a, s.b, force);
     if (damping) damper_add_jacobian(c, x, s.a, s.b, *damping);
-    // Added even when inactive so the sparsity pattern stays fixed.
     if (is_muscle(s)) spring_add_force(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b, force);
     if (stiffness) add_spring_stiffness(model, s, x, theta, *stiffness);
   }
