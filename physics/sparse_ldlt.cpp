@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace lockworm::physics {
 
@@ -39,6 +41,24 @@ cholmod_dense view(const VecX& b) {
   return d;
 }
 
+// triu(P A P^T) as CHOLMOD reads it (stype +1, rows unsorted), sharing the
+// vectors' data.
+cholmod_sparse view_upper(int n, std::vector<int>& start, std::vector<int>& row, std::vector<double>& value) {
+  cholmod_sparse c{};
+  c.nrow = c.ncol = static_cast<std::size_t>(n);
+  c.nzmax = value.size();
+  c.p = start.data();
+  c.i = row.data();
+  c.x = value.data();
+  c.stype = 1;
+  c.itype = CHOLMOD_INT;
+  c.xtype = CHOLMOD_REAL;
+  c.dtype = CHOLMOD_DOUBLE;
+  c.sorted = 0;
+  c.packed = 1;
+  return c;
+}
+
 }  // namespace
 
 SparseLdlt::SparseLdlt() : common_(new cholmod_common) {
@@ -65,24 +85,80 @@ void SparseLdlt::analyse(const SparseMatrix& a) {
   if (a.rows() != a.cols()) throw std::invalid_argument("SparseLdlt::analyse: matrix is not square");
   cholmod_free_factor(&factor_, common_);
   factorized_ = false;
-  cholmod_sparse view_a = Eigen::viewAsCholmod(a.selfadjointView<Eigen::Lower>());
-  factor_ = cholmod_analyze(&view_a, common_);
+  n_ = static_cast<int>(a.rows());
+  const std::size_t n = static_cast<std::size_t>(n_);
+
+  // CHOLMOD's choice of P (its fill-reducing ordering, postordered) on A.
+  {
+    cholmod_sparse view_a = Eigen::viewAsCholmod(a.selfadjointView<Eigen::Lower>());
+    cholmod_factor* chosen = cholmod_analyze(&view_a, common_);
+    if (chosen == nullptr) fail("analysis", *common_);
+    const int* perm = static_cast<const int*>(chosen->Perm);
+    pivot_dof_.assign(perm, perm + n);
+    cholmod_free_factor(&chosen, common_);
+  }
+  position_.assign(n, 0);
+  for (int k = 0; k < n_; ++k) position_[static_cast<std::size_t>(pivot_dof_[static_cast<std::size_t>(k)])] = k;
+
+  // triu(P A P^T) from A's lower triangle: entry (i, j), i >= j, moves to
+  // (min, max) of their pivot positions. Each column's entries are in the
+  // order CHOLMOD's own permuted transpose puts them (pivot by pivot, then
+  // A's order): the factorisation's sums follow that order.
+  a_start_.assign(a.outerIndexPtr(), a.outerIndexPtr() + n + 1);
+  a_row_.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
+  std::vector<std::vector<std::pair<int, int>>> columns(n);  // (row, index in A's values)
+  for (int pj = 0; pj < n_; ++pj) {
+    const int j = pivot_dof_[static_cast<std::size_t>(pj)];
+    for (int k = a_start_[static_cast<std::size_t>(j)]; k < a_start_[static_cast<std::size_t>(j) + 1]; ++k) {
+      const int i = a_row_[static_cast<std::size_t>(k)];
+      if (i < j) continue;  // the upper triangle, when A stores both
+      const int pi = position_[static_cast<std::size_t>(i)];
+      columns[static_cast<std::size_t>(std::max(pi, pj))].emplace_back(std::min(pi, pj), k);
+    }
+  }
+  permuted_start_.assign(1, 0);
+  permuted_row_.clear();
+  value_of_.clear();
+  for (const auto& column : columns) {
+    for (const auto& [row, k] : column) {
+      permuted_row_.push_back(row);
+      value_of_.push_back(k);
+    }
+    permuted_start_.push_back(static_cast<int>(permuted_row_.size()));
+  }
+  permuted_value_.assign(permuted_row_.size(), 0.0);
+  permuted_b_.resize(n_);
+
+  // Its symbolic factorisation in the natural order: no reordering and no
+  // postorder, P being postordered already.
+  const int methods = common_->nmethods, ordering = common_->method[0].ordering, postorder = common_->postorder;
+  common_->nmethods = 1;
+  common_->method[0].ordering = CHOLMOD_NATURAL;
+  common_->postorder = 0;
+  cholmod_sparse c = view_upper(n_, permuted_start_, permuted_row_, permuted_value_);
+  factor_ = cholmod_analyze(&c, common_);
+  common_->nmethods = methods;
+  common_->method[0].ordering = ordering;
+  common_->postorder = postorder;
   if (factor_ == nullptr) fail("analysis", *common_);
   if (factor_->is_super) throw std::logic_error("SparseLdlt: CHOLMOD returned a supernodal factor");
-  n_ = static_cast<int>(a.rows());
-  position_.assign(static_cast<std::size_t>(n_), 0);
-  const int* perm = static_cast<const int*>(factor_->Perm);
-  for (int k = 0; k < n_; ++k) position_[static_cast<std::size_t>(perm[k])] = k;
+  if (factor_->ordering != CHOLMOD_NATURAL) throw std::logic_error("SparseLdlt: CHOLMOD reordered the permuted matrix");
 }
 
 bool SparseLdlt::factorize(const SparseMatrix& a) {
   if (factor_ == nullptr) throw std::logic_error("SparseLdlt::factorize before analyse");
   if (a.rows() != n_ || a.cols() != n_) throw std::invalid_argument("SparseLdlt::factorize: size differs from the analysed matrix");
-  cholmod_sparse view_a = Eigen::viewAsCholmod(a.selfadjointView<Eigen::Lower>());
+  if (!a.isCompressed() || a.nonZeros() != static_cast<Eigen::Index>(a_row_.size()) ||
+      !std::equal(a_start_.begin(), a_start_.end(), a.outerIndexPtr()) ||
+      !std::equal(a_row_.begin(), a_row_.end(), a.innerIndexPtr()))
+    throw std::invalid_argument("SparseLdlt::factorize: pattern differs from the analysed matrix");
   factorized_ = false;
+  const double* value = a.valuePtr();
+  for (std::size_t k = 0; k < permuted_value_.size(); ++k) permuted_value_[k] = value[value_of_[k]];
+  cholmod_sparse c = view_upper(n_, permuted_start_, permuted_row_, permuted_value_);
   // A zero pivot is a warning for CHOLMOD (status CHOLMOD_NOT_POSDEF,
   // factor->minor < n), not a failure.
-  if (!cholmod_factorize(&view_a, factor_, common_) && common_->status < CHOLMOD_OK) fail("factorisation", *common_);
+  if (!cholmod_factorize(&c, factor_, common_) && common_->status < CHOLMOD_OK) fail("factorisation", *common_);
   if (factor_->minor != factor_->n) return false;
   // inverse_submatrix relies on CHOLMOD's layout of a simplicial LDL^T factor:
   // D_j is the first entry of column j, the rest of the column lies below it.
@@ -105,10 +181,13 @@ void SparseLdlt::require_factor() const {
 void SparseLdlt::solve(const VecX& b, VecX& x) {
   require_factor();
   if (b.size() != n_) throw std::invalid_argument("SparseLdlt::solve: right-hand side has the wrong size");
-  cholmod_dense view_b = view(b);
+  for (int k = 0; k < n_; ++k) permuted_b_[k] = b[pivot_dof_[static_cast<std::size_t>(k)]];
+  cholmod_dense view_b = view(permuted_b_);
   if (!cholmod_solve2(CHOLMOD_A, factor_, &view_b, nullptr, &solution_, nullptr, &work_y_, &work_e_, common_))
     fail("solve", *common_);
-  x = Eigen::Map<const VecX>(static_cast<const double*>(solution_->x), n_);
+  const double* y = static_cast<const double*>(solution_->x);
+  x.resize(n_);
+  for (int k = 0; k < n_; ++k) x[pivot_dof_[static_cast<std::size_t>(k)]] = y[k];
 }
 
 void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd& out) {

@@ -7,7 +7,16 @@
 //
 // The analysis and factorisation use the settings of
 // Eigen::CholmodDecomposition (its automatic mode) except that the factor is
-// always simplicial: the selected inverse reads L column by column. For the
+// always simplicial: the selected inverse reads L column by column.
+//
+// The permutation is this class's, not CHOLMOD's: analyse() lets CHOLMOD
+// choose P on A, then keeps the upper triangle of P A P^T with a map from
+// each of its entries to A's, and has CHOLMOD analyse that matrix in its
+// natural order. factorize() then only gathers A's values through the map;
+// given A with P inside its factor, CHOLMOD would build the permuted
+// transpose itself on every factorisation (5 % of a worm's step, measured
+// with perf). The factor, and every solve, are the same to the bit: the same
+// numbers in the same elimination order, the permutations being copies. For the
 // worm with 4 nodes a ring (25 to 200 rings) CHOLMOD's automatic choice is
 // simplicial anyway, so those solves are the ones Eigen's wrapper made; only
 // the largest bodies (e.g. 200 rings of 8 nodes, flops / nnz(L) = 43 against
@@ -64,10 +73,21 @@ class SparseLdlt {
   void require_factor() const;
 
   cholmod_common_struct* common_ = nullptr;
-  cholmod_factor_struct* factor_ = nullptr;
+  cholmod_factor_struct* factor_ = nullptr;  // of P A P^T, in its natural order
   bool factorized_ = false;
   int n_ = 0;
-  std::vector<int> position_;  // pivot position of each dof (inverse of CHOLMOD's Perm)
+  std::vector<int> pivot_dof_;  // P: the dof at each pivot position
+  std::vector<int> position_;   // pivot position of each dof (P's inverse)
+  // triu(P A P^T) in compressed columns, and for each of its
+  // entries the index of the same entry in the analysed A's values.
+  std::vector<int> permuted_start_;
+  std::vector<int> permuted_row_;
+  std::vector<double> permuted_value_;
+  std::vector<int> value_of_;
+  // The analysed A's pattern, which factorize() requires.
+  std::vector<int> a_start_;
+  std::vector<int> a_row_;
+  VecX permuted_b_;
   // cholmod_solve2 reuses these between calls instead of allocating.
   cholmod_dense_struct* solution_ = nullptr;
   cholmod_dense_struct* work_y_ = nullptr;

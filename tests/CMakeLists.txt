@@ -11,7 +11,7 @@ endfunction()
 
 lockworm_test(test_springs   SOURCES physics/test_springs.cpp   LIBS lockworm_physics LABELS unit)
 lockworm_test(test_fem       SOURCES physics/test_fem.cpp       LIBS lockworm_physics LABELS unit)
-lockworm_test(test_contact   SOURCES physics/test_contact.cpp   LIBS lockworm_physics LABELS unit)
+lockworm_test(test_contact   SOURCES physics/test_contact.cpp   LIBS lockworm_physics lockworm_cholmod LABELS unit)
 lockworm_test(test_gait      SOURCES analysis/test_gait.cpp     LIBS lockworm_analysis LABELS unit)
 lockworm_test(test_behaviour SOURCES analysis/test_behaviour.cpp LIBS lockworm_analysis LABELS unit)
 lockworm_test(test_body      SOURCES physics/test_body.cpp      LIBS lockworm_physics LABELS unit)

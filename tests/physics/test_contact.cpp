@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/CholmodSupport>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -657,6 +658,46 @@ TEST(SparseLdlt, InverseSubmatrixAndSolveMatchDenseInverse) {
   const SparseMatrix negative = -cs.a;
   EXPECT_FALSE(ldlt.factorize(negative));
   EXPECT_THROW(ldlt.solve(b, x), std::logic_error);
+}
+
+// SparseLdlt permutes A itself and has CHOLMOD factor P A P^T in its natural
+// order; the factor and the solve must still be CHOLMOD's own, given A and
+// left to choose and apply P: Eigen's wrapper, whose automatic mode is the
+// same simplicial LDL^T at this size, to the bit.
+TEST(SparseLdlt, SolveIsCholmodsOwnToTheBit) {
+  const ContactScene cs = crawling_worm();
+  const int dofs = static_cast<int>(cs.a.rows());
+  Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> reference;
+  reference.compute(cs.a);
+  ASSERT_EQ(reference.info(), Eigen::Success);
+  SparseLdlt ldlt;
+  ldlt.analyse(cs.a);
+  ASSERT_TRUE(ldlt.factorize(cs.a));
+  const VecX b = VecX::LinSpaced(dofs, -1.0, 2.0).cwiseProduct(cs.model->mass());
+  VecX x;
+  ldlt.solve(b, x);
+  const VecX x_ref = reference.solve(b);
+  EXPECT_TRUE(x == x_ref) << "largest difference " << (x - x_ref).cwiseAbs().maxCoeff();
+
+  // Stored as its lower triangle only, with a heavier diagonal; then new
+  // values on that pattern, factored without a new analysis.
+  SparseMatrix lower = cs.a.triangularView<Eigen::Lower>();
+  for (int d = 0; d < dofs; ++d) lower.coeffRef(d, d) *= 1.5;
+  ldlt.analyse(lower);
+  for (const double scale : {1.0, 2.0}) {
+    SparseMatrix a = lower;
+    for (int d = 0; d < dofs; ++d) a.coeffRef(d, d) *= scale;
+    ASSERT_TRUE(ldlt.factorize(a));
+    reference.compute(a);
+    ldlt.solve(b, x);
+    EXPECT_TRUE(x == reference.solve(b)) << "diagonal scale " << scale;
+  }
+
+  // A matrix with another pattern is refused, not factored.
+  SparseMatrix other = cs.a;
+  other.coeffRef(dofs - 1, 0) = 1e-12;
+  other.makeCompressed();
+  EXPECT_THROW(ldlt.factorize(other), std::invalid_argument);
 }
 
 }  // namespace
