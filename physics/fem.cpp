@@ -98,7 +98,11 @@ bool newton_polar(const Mat3& F, Mat3& R) {
     const Mat3 next = 0.5 * (zeta * X + inv_t / zeta);
     step = (next - X).norm();
     X = next;
-    if (step < 1e-13) {
+    // The rate is quadratic: the error left in next is about step^2 / 2,
+    // below double precision once step < 1e-8. Waiting for step itself to
+    // vanish took one more iteration (4.9 a call on the crawling worm) that
+    // changed nothing above round-off.
+    if (step < 1e-8) {
       R = X;
       return true;
     }
