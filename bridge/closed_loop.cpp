@@ -18,20 +18,30 @@ ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physi
       encoder_(encoder),
       settings_(settings),
       stimuli_(stimuli) {
+  if (settings_.physics_steps_per_neural_step < 1 || settings_.neural_steps_per_physics_step < 1 ||
+      (settings_.physics_steps_per_neural_step > 1 && settings_.neural_steps_per_physics_step > 1))
+    throw std::invalid_argument("ClosedLoop: physics steps per neural step " +
+                                std::to_string(settings_.physics_steps_per_neural_step) +
+                                " and neural steps per physics step " +
+                                std::to_string(settings_.neural_steps_per_physics_step) +
+                                "; allowed: both >= 1, one of them 1");
   applied_ = physics::VecX::Zero(anatomy::kMuscleCount);
   next_ = physics::VecX::Zero(anatomy::kMuscleCount);
 }
 
 void ClosedLoop::restore(const LoopSnapshot& s) {
-  if (s.applied.size() != applied_.size() || s.next.size() != next_.size())
-    throw std::invalid_argument("ClosedLoop::restore: theta has " + std::to_string(s.applied.size()) + " and " +
-                                std::to_string(s.next.size()) + " entries, expected " +
-                                std::to_string(applied_.size()));
+  if (s.applied.size() != applied_.size() || s.next.size() != next_.size() ||
+      (s.interval_theta.size() != 0 && s.interval_theta.size() != applied_.size()))
+    throw std::invalid_argument("ClosedLoop::restore: theta has " + std::to_string(s.applied.size()) + ", " +
+                                std::to_string(s.next.size()) + " and " + std::to_string(s.interval_theta.size()) +
+                                " entries, expected " + std::to_string(applied_.size()) +
+                                " (the last may be empty)");
   applied_ = s.applied;
   next_ = s.next;
   steps_ = s.steps;
   encoder_.restore(s.adaptation);
   impulses_ = s.impulses;
+  interval_theta_ = s.interval_theta;
 }
 
 void ClosedLoop::add_impulse(int neuron, double mV) { impulses_.emplace_back(neuron, mV); }
@@ -63,7 +73,7 @@ void ClosedLoop::advance() {
   stimuli::Exposure exposure;
   if (stimuli_ && !stimuli_->empty()) {
     const physics::Vec3 nose = physics::ring_centres(model_, state_.x).front();
-    exposure = stimuli::exposure(*stimuli_, {state_.time, neural_dt(), Eigen::Vector2d(nose.x(), nose.y())});
+    exposure = stimuli::exposure(*stimuli_, {neural_time(), neural_dt(), Eigen::Vector2d(nose.x(), nose.y())});
   }
   senses_ = encoder_.sense(exposure, neural_dt());
   encoder_.encode(state_, senses_, drive_);
@@ -81,9 +91,22 @@ void ClosedLoop::advance() {
   for (int m = 0; m < anatomy::kMuscleCount && m < backend_.muscle_count(); ++m)
     next_[m] = settings_.muscle_gain * backend_.theta(m);
   const Clock::time_point t3 = now();
-  for (int k = 0; k < settings_.physics_steps_per_neural_step; ++k) {
-    state_.theta = applied_;
-    stepper_.step(state_);
+  const int shared = settings_.neural_steps_per_physics_step;
+  if (shared == 1) {
+    for (int k = 0; k < settings_.physics_steps_per_neural_step; ++k) {
+      state_.theta = applied_;
+      stepper_.step(state_);
+    }
+  } else {
+    // This interval is one of the physics step's `shared`: its theta joins
+    // their sum, and the last of them takes the step on the mean.
+    if (interval_theta_.size() == 0) interval_theta_ = physics::VecX::Zero(applied_.size());
+    interval_theta_ += applied_;
+    if (steps_ % shared == shared - 1) {
+      state_.theta = interval_theta_ / static_cast<double>(shared);
+      interval_theta_.resize(0);
+      stepper_.step(state_);
+    }
   }
   ++steps_;
   if (times_) {

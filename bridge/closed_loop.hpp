@@ -3,7 +3,9 @@
 // t_n, runs the engine to done, and its theta is applied during the *next*
 // neural interval [t_{n+1}, t_{n+2}): a fixed one-step delay, the same for
 // every backend, so results never depend on how long the engine took
-// (docs/bridge.md).
+// (docs/bridge.md). A neural interval spans one or more physics steps; or a
+// physics step spans several neural intervals, and then takes their mean
+// theta, after the last of them.
 #pragma once
 
 #include <cstdint>
@@ -27,6 +29,9 @@ struct LoopSettings {
   // and a resumed run draw the same numbers without any generator state.
   double noise_mV = 0.0;
   std::uint64_t seed = 0;
+  // Several neural steps per physics step (one of this and
+  // physics_steps_per_neural_step is 1; scene::step_ratio).
+  int neural_steps_per_physics_step = 1;
 };
 
 // The standard normal number of (seed, step, neuron) (Box-Muller on two
@@ -41,6 +46,9 @@ struct LoopSnapshot {
   int64_t steps = 0;
   Adaptation adaptation;                         // the sensory encoder's
   std::vector<std::pair<int, double>> impulses;  // pending one-step drives
+  // Several neural steps per physics step: the theta of the intervals of
+  // the physics step under way, summed (empty at a physics step's start).
+  physics::VecX interval_theta;
 };
 
 // Wall time of each part of advance(), summed while a LoopTimes is attached
@@ -65,21 +73,32 @@ class ClosedLoop {
   void add_impulse(int neuron, double mV);
   // The levels of the last neural step (what each sense received).
   const SenseLevels& senses() const { return senses_; }
-  // One neural step and the physics steps of its interval.
+  // One neural step and the physics steps of its interval (or, with
+  // several neural steps per physics step, the physics step it completes).
   void advance();
   // Adds each advance()'s wall times to `times` (nullptr: stop timing).
   void time_into(LoopTimes* times) { times_ = times; }
 
-  LoopSnapshot snapshot() const { return {applied_, next_, steps_, encoder_.adaptation(), impulses_}; }
+  LoopSnapshot snapshot() const {
+    return {applied_, next_, steps_, encoder_.adaptation(), impulses_, interval_theta_};
+  }
   // Throws std::invalid_argument when theta has the wrong size.
   void restore(const LoopSnapshot& snapshot);
 
   int64_t neural_steps() const { return steps_; }
+  double neural_dt() const {
+    return settings_.physics_steps_per_neural_step * model_.params().dt / settings_.neural_steps_per_physics_step;
+  }
   const physics::VecX& applied_theta() const { return applied_; }  // physics theta during the last interval
+  // The time of the next neural step: the body's, plus the neural intervals
+  // already run of the physics step under way.
+  double neural_time() const {
+    const int shared = settings_.neural_steps_per_physics_step;
+    return shared == 1 ? state_.time : state_.time + static_cast<double>(steps_ % shared) * neural_dt();
+  }
   const std::vector<double>& drive() const { return drive_; }
 
  private:
-  double neural_dt() const { return settings_.physics_steps_per_neural_step * model_.params().dt; }
   const physics::Model& model_;
   physics::State& state_;
   physics::Stepper& stepper_;
@@ -91,6 +110,7 @@ class ClosedLoop {
   std::vector<std::pair<int, double>> impulses_;
   physics::VecX applied_;
   physics::VecX next_;
+  physics::VecX interval_theta_;  // LoopSnapshot::interval_theta
   int64_t steps_ = 0;
   SenseLevels senses_{};
   LoopTimes* times_ = nullptr;

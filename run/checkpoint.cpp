@@ -82,7 +82,7 @@ physics::State state_from_json(const nlohmann::json& j, int node_count, const st
 nlohmann::json to_json(const bridge::LoopSnapshot& l) {
   nlohmann::json impulses = nlohmann::json::array();
   for (const auto& [neuron, mV] : l.impulses) impulses.push_back({neuron, mV});
-  return {{"applied", vec(l.applied)},
+  nlohmann::json j = {{"applied", vec(l.applied)},
           {"next", vec(l.next)},
           {"steps", l.steps},
           {"adaptation",
@@ -94,6 +94,9 @@ nlohmann::json to_json(const bridge::LoopSnapshot& l) {
             {"touched_anterior", l.adaptation.touched_anterior},
             {"touched_posterior", l.adaptation.touched_posterior}}},
           {"impulses", impulses}};
+  // Only mid-way through a physics step of several neural steps.
+  if (l.interval_theta.size() > 0) j["interval_theta"] = vec(l.interval_theta);
+  return j;
 }
 
 bridge::LoopSnapshot loop_from_json(const nlohmann::json& j) {
@@ -107,6 +110,7 @@ bridge::LoopSnapshot loop_from_json(const nlohmann::json& j) {
                   a.at("touch_posterior").get<double>(), a.at("touched_anterior").get<bool>(),
                   a.at("touched_posterior").get<bool>()};
   for (const nlohmann::json& p : j.at("impulses")) l.impulses.emplace_back(p.at(0).get<int>(), p.at(1).get<double>());
+  if (j.contains("interval_theta")) l.interval_theta = vec_from(j.at("interval_theta"));
   return l;
 }
 

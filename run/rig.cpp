@@ -27,7 +27,9 @@ std::unique_ptr<NeuralRig> make_neural_rig(const scene::Scene& scene, const phys
   sp.senses = nd.senses;
   rig->encoder = std::make_unique<bridge::SensoryEncoder>(model, rig->circuit, sp);
   bridge::LoopSettings ls;
-  ls.physics_steps_per_neural_step = static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt));
+  const scene::StepRatio ratio = scene::step_ratio(scene);
+  ls.physics_steps_per_neural_step = ratio.physics_per_neural;
+  ls.neural_steps_per_physics_step = ratio.neural_per_physics;
   ls.muscle_gain = nd.muscle_gain;
   ls.noise_mV = scene.noise_mV;
   ls.seed = static_cast<std::uint64_t>(scene.run.seed);

@@ -102,8 +102,14 @@ class SceneRun {
         heading_(std::cos(scene.pose.heading), std::sin(scene.pose.heading)) {
     const NeuralDriver& nd = scene.neural;
     if (nd.enabled) rig_ = make_rig(scene, options, model_, state_, stepper_, backend, std::move(circuit));
-    per_tick_ = nd.enabled ? static_cast<int>(std::llround(nd.neural_dt / scene.physics.dt)) : 1;
-    ticks_ = static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)));
+    const scene::StepRatio ratio = scene::step_ratio(scene);
+    per_tick_ = ratio.physics_per_neural;
+    shared_ = ratio.neural_per_physics;
+    // With several neural steps per physics step the run ends on a whole
+    // physics step.
+    ticks_ = shared_ == 1
+                 ? static_cast<std::int64_t>(std::llround(scene.run.duration / (per_tick_ * scene.physics.dt)))
+                 : static_cast<std::int64_t>(std::llround(scene.run.duration / scene.physics.dt)) * shared_;
     summary_.deadline_slack_ns = nd.enabled ? 1e9 * nd.neural_dt : 0.0;
     active_.assign(scene.stimuli.size(), 0);
     add_table("trajectory", trajectory_columns(model_.node_count()));
@@ -147,12 +153,12 @@ class SceneRun {
 
   std::int64_t tick() const { return tick_; }
   std::int64_t ticks() const { return ticks_; }
-  double tick_seconds() const { return per_tick_ * scene_.physics.dt; }
+  double tick_seconds() const { return per_tick_ * scene_.physics.dt / shared_; }
 
   void advance() {
     const NeuralDriver& nd = scene_.neural;
     if (rig_) {
-      const double t = state_.time;
+      const double t = rig_->loop->neural_time();
       log_onsets(t);
       if (rig_->rtl && !options_.trace_fst.empty())
         rig_->rtl->set_tracing(t >= options_.trace_from && t <= options_.trace_to);
@@ -193,10 +199,13 @@ class SceneRun {
       state_.theta = physics::sine_theta(scene_.driver, state_.time);
       stepper_.step(state_);
     }
+    // With several neural steps per physics step only the last of them
+    // steps the body: its figures are counted once.
+    const bool stepped = (tick_ + 1) % shared_ == 0;
     summary_.max_contacts = std::max(summary_.max_contacts, static_cast<int>(state_.contact_nodes.size()));
     summary_.max_contact_sweeps = std::max(summary_.max_contact_sweeps, state_.contact_sweeps);
     summary_.worst_contact_residual = std::max(summary_.worst_contact_residual, state_.contact_residual);
-    if (!state_.contact_converged) {
+    if (stepped && !state_.contact_converged) {
       // solver.on_unconverged "error" stops in the integrator; "warn" says so
       // once and counts every such step in the summary.
       if (summary_.unconverged_contact_steps++ == 0 && options_.on_warning)
@@ -207,10 +216,10 @@ class SceneRun {
                             std::to_string(scene_.physics.contact_tolerance) +
                             "; summary.json counts every such step (unconverged_contact_steps)");
     }
-    linear_iterations_ += state_.linear_iterations;
+    if (stepped) linear_iterations_ += state_.linear_iterations;
     ++tick_;
-    const std::int64_t done = tick_ * per_tick_;
-    if (done % scene_.run.trajectory_every == 0 || tick_ == ticks_) {
+    const std::int64_t done = tick_ * per_tick_ / shared_;  // physics steps
+    if ((stepped && done % scene_.run.trajectory_every == 0) || tick_ == ticks_) {
       record_frame();
       if (options_.on_frame) options_.on_frame(state_.time);
     }
@@ -332,7 +341,7 @@ class SceneRun {
       summary.neural_steps = ticks_;
       summary.saturations = rig_->backend->saturations();
     }
-    summary.steps = ticks_ * per_tick_;
+    summary.steps = ticks_ * per_tick_ / shared_;
     summary.sim_seconds = state_.time;
     summary.mean_linear_iterations =
         summary.steps > 0 ? linear_iterations_ / static_cast<double>(summary.steps) : 0.0;
@@ -528,7 +537,8 @@ class SceneRun {
   physics::Stepper stepper_;
   Eigen::Vector2d heading_;
   std::unique_ptr<NeuralRig> rig_;
-  int per_tick_ = 1;
+  int per_tick_ = 1;  // physics steps per tick (a neural step, or a sine-driven physics step)
+  int shared_ = 1;    // ticks per physics step (several neural steps per physics step)
   std::int64_t ticks_ = 0;
   std::int64_t tick_ = 0;
   std::vector<Output> outputs_;  // trajectory, midlines first

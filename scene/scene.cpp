@@ -134,10 +134,15 @@ Scene parse_scene(const json& document, const std::string& name) {
       }
       const std::string command = d.choice("command", "forward", {"forward", "backward", "none"});
       nd.command = command == "forward" ? 1 : command == "backward" ? -1 : 0;
-      nd.neural_dt = d.number("neural_dt_s", p.dt, 1e-5, 0.1, "1e-5..0.1 s, a whole multiple of solver.dt_s");
-      const double ratio = nd.neural_dt / p.dt;
-      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0)
-        d.fail(d.key_path("neural_dt_s"), "must be a whole multiple of solver.dt_s (" + std::to_string(p.dt) + " s)");
+      nd.neural_dt = d.number("neural_dt_s", p.dt, 1e-5, 0.1,
+                              "1e-5..0.1 s, a whole multiple or a whole fraction of solver.dt_s");
+      const auto whole = [](double ratio) {
+        return std::round(ratio) >= 1.0 && std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio;
+      };
+      if (!whole(nd.neural_dt / p.dt) && !whole(p.dt / nd.neural_dt))
+        d.fail(d.key_path("neural_dt_s"), "must be a whole multiple of solver.dt_s (" + std::to_string(p.dt) +
+                                              " s: several physics steps per neural step) or a whole fraction of it "
+                                              "(several neural steps per physics step)");
       nd.muscle_gain = d.number("muscle_gain", preset_amplitude, 0.0, 1e6, "0..1e6 (physics theta per unit engine theta)");
       nd.stretch_gain_mV = d.number("stretch_gain_mV", nd.stretch_gain_mV, -1e5, 1e5, "-1e5..1e5 mV per unit strain");
       nd.command_mV = d.number("command_mV", nd.command_mV, -500.0, 500.0, "-500..500 mV");
@@ -227,7 +232,7 @@ Scene parse_scene(const json& document, const std::string& name) {
     scene.run.trajectory_every = r.integer("trajectory_every", scene.run.trajectory_every, 1, 1000000);
     scene.run.format = r.choice("format", scene.run.format, {"csv", "hdf5"});
     if (scene.neural.enabled) {
-      const auto per_neural = static_cast<int>(std::llround(scene.neural.neural_dt / p.dt));
+      const int per_neural = step_ratio(scene).physics_per_neural;
       if (scene.run.trajectory_every % per_neural != 0)
         r.fail(r.key_path("trajectory_every"), "must be a multiple of the " + std::to_string(per_neural) +
                                                    " physics steps of one neural step (driver.neural_dt_s)");
@@ -315,6 +320,15 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<std::strin
     for (const std::string& s : settings) list += (list.empty() ? "" : " ") + s;
     throw SceneError(std::string(e.what()) + " (the scene as changed by --set " + list + ")");
   }
+}
+
+StepRatio step_ratio(const Scene& scene) {
+  StepRatio r;
+  if (!scene.neural.enabled) return r;
+  const double dt = scene.physics.dt, neural = scene.neural.neural_dt;
+  if (neural >= dt) r.physics_per_neural = static_cast<int>(std::llround(neural / dt));
+  else r.neural_per_physics = static_cast<int>(std::llround(dt / neural));
+  return r;
 }
 
 }  // namespace lockworm::scene

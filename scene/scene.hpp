@@ -55,7 +55,9 @@ struct NeuralDriver {
   // only at the defaults; never on float.
   std::optional<hls::Formats> engine_formats;
   int command = 1;                        // +1 forward (AVB), -1 backward (AVA), 0 none
-  double neural_dt = 1e-3;                // s, a whole multiple of solver.dt_s
+  // s: a whole multiple of solver.dt_s (several physics steps per neural
+  // step), or a whole fraction of it (several neural steps per physics step)
+  double neural_dt = 1e-3;
   double muscle_gain = 2000.0;            // physics theta per unit engine theta
   double stretch_gain_mV = 250.0;         // the motor circuit's tuned proprioceptive gain (docs/locomotion.md)
   double command_mV = 60.0;
@@ -83,6 +85,14 @@ struct Scene {
 };
 
 Scene load_scene(const std::filesystem::path& file);
+
+// How a neural scene's steps interleave (driver.neural_dt_s against
+// solver.dt_s): one of the two counts is 1.
+struct StepRatio {
+  int physics_per_neural = 1;
+  int neural_per_physics = 1;
+};
+StepRatio step_ratio(const Scene& scene);
 // The scene file's JSON document, unchecked (SceneError naming the file when
 // it cannot be read or is not JSON).
 nlohmann::json read_scene_document(const std::filesystem::path& file);

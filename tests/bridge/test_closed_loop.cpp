@@ -56,14 +56,22 @@ struct World {
   SensoryEncoder encoder;
   ClosedLoop loop;
 
-  World(Kind kind, Circuit c, int command = 1)
-      : model(physics::Model::worm(params)),
+  // shared: neural steps per physics step (the physics step is then that
+  // many times the neural one, 1 ms).
+  World(Kind kind, Circuit c, int command = 1, int shared = 1)
+      : params(with_dt(agar(), 1e-3 * shared)),
+        model(physics::Model::worm(params)),
         state(model.initial_state(pose())),
         stepper(model),
         circuit(std::move(c)),
-        engine(backend(kind, circuit.network, params.dt)),
+        engine(backend(kind, circuit.network, params.dt / shared)),
         encoder(model, circuit, sensory(command)),
-        loop(model, state, stepper, *engine, encoder, LoopSettings{1, 10.0}) {}
+        loop(model, state, stepper, *engine, encoder, LoopSettings{1, 10.0, 0.0, 0, shared}) {}
+
+  static physics::ModelParams with_dt(physics::ModelParams p, double dt) {
+    p.dt = dt;
+    return p;
+  }
 
   static physics::Pose pose() {
     physics::Pose p;
@@ -129,6 +137,31 @@ void expect_rtl_equals_hls(const Circuit& circuit, int steps) {
 }
 
 TEST(ClosedLoop, RtlAndHlsGiveBitIdenticalBodiesMotorCircuit) { expect_rtl_equals_hls(motor_circuit(), 2000); }
+
+// Two neural steps per physics step: the body moves on every second neural
+// step only, on the mean theta of the two intervals it spans, and rtl and
+// hls still give the same body bit for bit.
+TEST(ClosedLoop, TwoNeuralStepsPerPhysicsStepTakeTheirMeanTheta) {
+  World rtl(Kind::rtl, motor_circuit(), 1, 2);
+  World hls(Kind::hls, motor_circuit(), 1, 2);
+  physics::VecX first;
+  for (int n = 0; n < 1000; ++n) {
+    const std::int64_t before = hls.state.step;
+    rtl.loop.advance();
+    hls.loop.advance();
+    ASSERT_TRUE(same_bits(rtl.state.x, hls.state.x)) << "body positions differ at neural step " << n;
+    if (n % 2 == 0) {
+      ASSERT_EQ(hls.state.step, before) << "the body moved after the first interval of its step (" << n << ")";
+      first = hls.loop.applied_theta();
+    } else {
+      ASSERT_EQ(hls.state.step, before + 1) << "no physics step after the second interval (" << n << ")";
+      ASSERT_TRUE(same_bits(hls.state.theta, physics::VecX((first + hls.loop.applied_theta()) / 2.0)))
+          << "the physics step's theta is not the mean of its intervals' (" << n << ")";
+    }
+  }
+  EXPECT_GT(hls.state.theta.maxCoeff(), 0.0) << "the muscles never switched on";
+  EXPECT_EQ(hls.state.time, 1.0);
+}
 
 TEST(ClosedLoop, RtlAndHlsGiveBitIdenticalBodiesConnectome) {
   const std::filesystem::path dir = LOCKWORM_CONNECTOME_DIR;

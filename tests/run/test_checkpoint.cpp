@@ -118,6 +118,38 @@ TEST(Checkpoint, ResumedSineRunIsByteIdenticalWithCholmod) {
   check_resume(sine_scene("implicit-euler-cholmod"), "cholmod");
 }
 
+// Two neural steps per physics step: a checkpoint between them holds the
+// theta of the first interval, which the physics step still needs.
+TEST(Checkpoint, ResumedRunWithTwoNeuralStepsPerPhysicsStepIsByteIdentical) {
+  Scene scene = touch_scene("hls");
+  scene = parse_scene(
+      [&] {
+        nlohmann::json j = scene.resolved;
+        j["solver"]["dt_s"] = 0.002;
+        j["driver"]["neural_dt_s"] = 0.001;
+        return j;
+      }(),
+      "touch-two-neural-steps.json");
+  const fs::path straight = temp("two-neural-straight");
+  const fs::path stopped = temp("two-neural-stopped");
+  run_scene(scene, straight);
+
+  RunOptions options;
+  options.checkpoint_every = 0.041;  // 41 neural steps: half-way through a physics step
+  options.on_checkpoint = [&](const fs::path&) { throw Stop{}; };
+  EXPECT_THROW(run_scene(scene, stopped, options), Stop);
+  ASSERT_TRUE(fs::exists(checkpoint_path(stopped)));
+  const nlohmann::json saved = nlohmann::json::from_cbor(bytes(checkpoint_path(stopped)));
+  EXPECT_EQ(saved["tick"], 41);
+  EXPECT_TRUE(saved["loop"].contains("interval_theta")) << "the checkpoint must hold the first interval's theta";
+
+  RunOptions resume;
+  resume_run(checkpoint_path(stopped), stopped, resume);
+  expect_same_outputs(straight, stopped);
+  fs::remove_all(straight);
+  fs::remove_all(stopped);
+}
+
 // Obstacles: warm starts are keyed by (node, surface), so the surfaces of
 // the last step's contacts are state as well. Two walls 40 um either side of
 // the straight body (28 um half-width) are touched as soon as it bends.

@@ -235,6 +235,16 @@ TEST(Convergence, AgarCrawlHoldsAtHalfTheStepAndOnFloat) {
   expect_gait_within(run("crawl-neural.json", {}, "float"), base, 0.1, kGait, "float against hls");
 }
 
+// Two neural steps per physics step: the body is stepped at 2 ms on the
+// mean theta of the two 1 ms neural intervals (docs/bridge.md). On agar the
+// gait holds (measured: frequency -0.7 %, wavelength 0.0 %, speed -1.1 %);
+// in water it does not (wavelength +12 %, speed -15 %: docs/performance.md),
+// so the swim keeps one step.
+TEST(Convergence, AgarCrawlHoldsWithTwoNeuralStepsPerPhysicsStep) {
+  expect_gait_within(run("crawl-neural.json"), run("crawl-neural.json", {"solver.dt_s=0.002", "driver.neural_dt_s=0.001"}),
+                     0.05, kGait, "a 2 ms physics step under the 1 ms neural step");
+}
+
 // The spring constants are per length of body (physics/params.hpp,
 // kReferenceRings); before they were, the swimming gait, whose time is the
 // muscle springs' damping, ran 20 % faster on 50 rings.

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "scene/scene.hpp"
 
@@ -79,6 +80,33 @@ TEST(Settings, ChangedScenesAreCheckedAndResolved) {
   EXPECT_NE(what.find("worm.rings: 7 is out of range"), std::string::npos) << what;
   EXPECT_NE(what.find("(the scene as changed by --set worm.rings=7)"), std::string::npos) << what;
   EXPECT_EQ(load_scene(file, {}).physics.body.rings, 13) << "the file itself is unchanged";
+}
+
+// driver.neural_dt_s is a whole multiple of solver.dt_s (physics steps per
+// neural step) or a whole fraction of it (neural steps per physics step).
+TEST(Settings, NeuralStepIsAWholeMultipleOrFractionOfThePhysicsStep) {
+  const auto ratio = [](double dt, double neural) {
+    return step_ratio(parse_scene(nlohmann::json{{"solver", {{"dt_s", dt}}},
+                                                 {"driver", {{"type", "neural"}, {"neural_dt_s", neural}}}},
+                                  "steps.json"));
+  };
+  EXPECT_EQ(ratio(0.001, 0.001).physics_per_neural, 1);
+  EXPECT_EQ(ratio(0.001, 0.001).neural_per_physics, 1);
+  EXPECT_EQ(ratio(0.0005, 0.001).physics_per_neural, 2);
+  EXPECT_EQ(ratio(0.0005, 0.001).neural_per_physics, 1);
+  EXPECT_EQ(ratio(0.002, 0.001).physics_per_neural, 1);
+  EXPECT_EQ(ratio(0.002, 0.001).neural_per_physics, 2);
+  EXPECT_EQ(ratio(0.003, 0.001).neural_per_physics, 3);
+  for (const auto& [dt, neural] : {std::pair{0.001, 0.0015}, std::pair{0.0015, 0.001}}) {
+    try {
+      ratio(dt, neural);
+      ADD_FAILURE() << dt << " / " << neural << " accepted";
+    } catch (const SceneError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("driver.neural_dt_s"), std::string::npos) << what;
+      EXPECT_NE(what.find("whole fraction"), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace
