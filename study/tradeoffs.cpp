@@ -56,8 +56,9 @@ struct Setting {
   Knobs knobs;
 };
 
-// The neural step must be a whole multiple of the physics step: a coarser
-// physics step takes the neural step with it.
+// A coarser physics step takes the neural step with it (the "physics dt"
+// axis); the "physics dt under the neural step" axis keeps the neural step,
+// several of which then share one physics step (docs/bridge.md).
 Knobs with_dt(Knobs k, double dt) {
   k.dt = dt;
   if (k.neural_dt < dt) k.neural_dt = dt;
@@ -92,6 +93,11 @@ std::vector<Setting> settings(bool quick) {
   }
   s.push_back({"reference", "reference", ref});
   for (double dt : {1e-3, 2e-3, 5e-3, 1e-2}) s.push_back({"physics dt", "dt " + sci(dt), with_dt(ref, dt)});
+  for (double dt : {1e-3, 2e-3}) {
+    Knobs k = ref;
+    k.dt = dt;
+    s.push_back({"physics dt under the neural step", "dt " + sci(dt) + ", neural dt " + sci(ref.neural_dt), k});
+  }
   for (double tol : {1e-2, 1e-6}) {
     Knobs k = ref;
     k.integrator = IntegratorKind::implicit_euler_cg;
@@ -145,6 +151,9 @@ std::vector<Setting> settings(bool quick) {
   defaults.rings = 25;
   defaults.contact_iterations = 100;
   s.push_back({"combined", "scene defaults (hls)", defaults});
+  Knobs shared = defaults;
+  shared.dt = 2e-3;  // two 1 ms neural steps per physics step
+  s.push_back({"combined", "scene defaults, physics dt 2 ms (hls)", shared});
   Knobs cheap = with_dt(defaults, 2e-3);
   cheap.rings = 13;
   cheap.contact_iterations = 30;
