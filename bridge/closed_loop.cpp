@@ -30,12 +30,13 @@ ClosedLoop::ClosedLoop(const physics::Model& model, physics::State& state, physi
 }
 
 void ClosedLoop::restore(const LoopSnapshot& s) {
+  const bool mid_step = s.steps % settings_.neural_steps_per_physics_step != 0;
   if (s.applied.size() != applied_.size() || s.next.size() != next_.size() ||
-      (s.interval_theta.size() != 0 && s.interval_theta.size() != applied_.size()))
+      s.interval_theta.size() != (mid_step ? applied_.size() : 0))
     throw std::invalid_argument("ClosedLoop::restore: theta has " + std::to_string(s.applied.size()) + ", " +
                                 std::to_string(s.next.size()) + " and " + std::to_string(s.interval_theta.size()) +
-                                " entries, expected " + std::to_string(applied_.size()) +
-                                " (the last may be empty)");
+                                " entries, expected " + std::to_string(applied_.size()) + " each (the last " +
+                                (mid_step ? "" : "none, at the start of a physics step") + ")");
   applied_ = s.applied;
   next_ = s.next;
   steps_ = s.steps;
@@ -91,22 +92,17 @@ void ClosedLoop::advance() {
   for (int m = 0; m < anatomy::kMuscleCount && m < backend_.muscle_count(); ++m)
     next_[m] = settings_.muscle_gain * backend_.theta(m);
   const Clock::time_point t3 = now();
+  // This interval's theta joins the sum of the intervals its physics step
+  // spans; the last of them takes the physics step(s) on their mean. With
+  // one neural step per physics step that is this theta itself, exactly.
   const int shared = settings_.neural_steps_per_physics_step;
-  if (shared == 1) {
-    for (int k = 0; k < settings_.physics_steps_per_neural_step; ++k) {
-      state_.theta = applied_;
-      stepper_.step(state_);
-    }
-  } else {
-    // This interval is one of the physics step's `shared`: its theta joins
-    // their sum, and the last of them takes the step on the mean.
-    if (interval_theta_.size() == 0) interval_theta_ = physics::VecX::Zero(applied_.size());
+  if (steps_ % shared == 0)
+    interval_theta_ = applied_;
+  else
     interval_theta_ += applied_;
-    if (steps_ % shared == shared - 1) {
-      state_.theta = interval_theta_ / static_cast<double>(shared);
-      interval_theta_.resize(0);
-      stepper_.step(state_);
-    }
+  if (steps_ % shared == shared - 1) {
+    state_.theta = interval_theta_ / static_cast<double>(shared);
+    for (int k = 0; k < settings_.physics_steps_per_neural_step; ++k) stepper_.step(state_);
   }
   ++steps_;
   if (times_) {

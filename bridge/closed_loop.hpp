@@ -80,7 +80,8 @@ class ClosedLoop {
   void time_into(LoopTimes* times) { times_ = times; }
 
   LoopSnapshot snapshot() const {
-    return {applied_, next_, steps_, encoder_.adaptation(), impulses_, interval_theta_};
+    const bool mid_step = steps_ % settings_.neural_steps_per_physics_step != 0;
+    return {applied_, next_, steps_, encoder_.adaptation(), impulses_, mid_step ? interval_theta_ : physics::VecX()};
   }
   // Throws std::invalid_argument when theta has the wrong size.
   void restore(const LoopSnapshot& snapshot);
@@ -93,8 +94,7 @@ class ClosedLoop {
   // The time of the next neural step: the body's, plus the neural intervals
   // already run of the physics step under way.
   double neural_time() const {
-    const int shared = settings_.neural_steps_per_physics_step;
-    return shared == 1 ? state_.time : state_.time + static_cast<double>(steps_ % shared) * neural_dt();
+    return state_.time + static_cast<double>(steps_ % settings_.neural_steps_per_physics_step) * neural_dt();
   }
   const std::vector<double>& drive() const { return drive_; }
 
@@ -110,7 +110,7 @@ class ClosedLoop {
   std::vector<std::pair<int, double>> impulses_;
   physics::VecX applied_;
   physics::VecX next_;
-  physics::VecX interval_theta_;  // LoopSnapshot::interval_theta
+  physics::VecX interval_theta_;  // the sum of LoopSnapshot::interval_theta, kept allocated
   int64_t steps_ = 0;
   SenseLevels senses_{};
   LoopTimes* times_ = nullptr;
