@@ -88,24 +88,25 @@ def calibrate(conn, motor, ventral_ratio):
         gap[("AVB", "VB")] = gap[("AVB", "DB")] * ventral_ratio
         gap[("AVA", "VA")] = gap[("AVA", "DA")] * ventral_ratio
 
-    def share(edges, key, post, count, store):
+    def share(edges, table, key, post, store):
+        """Each post-synaptic neuron's total from a wired class pair is the
+        motor circuit's per-unit value, split by contact counts."""
         total = collections.Counter()
         for e in edges:
             if key(e) in table:
-                total[(key(e), post(e))] += count(e)
+                total[(key(e), post(e))] += e["nS"] / PER_CONTACT_NS
         for e in edges:
             if key(e) in table:
-                store(e, table[key(e)] * count(e) / total[(key(e), post(e))])
+                store(e, table[key(e)] * (e["nS"] / PER_CONTACT_NS) / total[(key(e), post(e))])
 
-    table = chem
-    share(conn["chemical"], lambda s: (klass(s["pre"]), klass(s["post"])), lambda s: s["post"],
-          lambda s: s["nS"] / PER_CONTACT_NS, lambda s, v: s.__setitem__("nS", v))
-    for g in conn["gap"]:  # the command (or the pre-class of a wired pair) first
+    def set_nS(e, value):
+        e["nS"] = value
+
+    share(conn["chemical"], chem, lambda s: (klass(s["pre"]), klass(s["post"])), lambda s: s["post"], set_nS)
+    for g in conn["gap"]:  # the pre-class of a wired pair first
         if (klass(g["b"]), klass(g["a"])) in gap:
             g["a"], g["b"] = g["b"], g["a"]
-    table = gap
-    share(conn["gap"], lambda g: (klass(g["a"]), klass(g["b"])), lambda g: g["b"],
-          lambda g: g["nS"] / PER_CONTACT_NS, lambda g, v: g.__setitem__("nS", v))
+    share(conn["gap"], gap, lambda g: (klass(g["a"]), klass(g["b"])), lambda g: g["b"], set_nS)
 
     total = collections.Counter()
     for m in conn["muscle"]:
