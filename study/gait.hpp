@@ -24,6 +24,12 @@ struct GaitOptions {
   // added after them. Empty: the defaults of gait.cpp (1 mPa s to 30 Pa s).
   std::vector<double> viscosities;
   double duration = 6.0;          // simulated s per load
+  // One physics step for every load. The agar scenes step the body every
+  // 2 ms, but in water that step lengthens the wave by 12 % and slows the
+  // swim by 15 % against 1 ms (docs/tradeoffs.md), so the sweep uses the
+  // step that holds at its fast end.
+  double physics_dt_s = 1e-3;
+  int trajectory_every = 10;      // a frame every 10 ms at that step
   std::string backend = "hls";
   std::filesystem::path csv = "docs/gait.csv";
   std::filesystem::path svg = "docs/gait.svg";

@@ -35,9 +35,11 @@ PlateTrack run_plate_worm(const PlateOptions& options, int k) {
   std::vector<std::string> settings = {
       "run.duration_s=" + nlohmann::json(options.duration).dump(),
       "worm.heading_deg=" + nlohmann::json(w.heading_deg).dump(),
-      "run.seed=" + std::to_string((options.seed + static_cast<std::uint64_t>(k)) % 2147483647),
-      "run.trajectory_every=100"};
+      "run.seed=" + std::to_string((options.seed + static_cast<std::uint64_t>(k)) % 2147483647)};
   if (!options.ablate.empty()) settings.push_back("driver.ablate=" + nlohmann::json(options.ablate).dump());
+  // A track frame every 0.1 s, whatever the scene's physics step.
+  const double dt = scene::load_scene(options.scene, settings).physics.dt;
+  settings.push_back("run.trajectory_every=" + std::to_string(std::max<long long>(1, std::llround(0.1 / dt))));
   const scene::Scene scene = scene::load_scene(options.scene, settings);
   const fs::path out = fs::temp_directory_path() / ("lockworm-plate-" + std::to_string(::getpid()) + "-" + std::to_string(k));
   fs::remove_all(out);

@@ -32,18 +32,22 @@ struct Case {
   const char* name;
   const char* file;      // in SpeedOptions::scenes
   const char* medium;    // the medium key's replacement; nullptr: the scene's own
+  const char* dt_s;      // solver.dt_s's replacement; nullptr: the scene's own
 };
 
-// Water: 1 mPa s, the liquid of the gait sweep's first load (study/gait.cpp).
+// Water: 1 mPa s, the liquid of the gait sweep's first load (study/gait.cpp),
+// at the 1 ms physics step of scenes/swim.json: the agar scenes' 2 ms step
+// is 12 % off in wavelength there (docs/tradeoffs.md).
 const Case kCases[] = {
-    {"agar-motor", "crawl-neural.json", nullptr},
-    {"agar-connectome", "connectome.json", nullptr},
-    {"water-connectome", "connectome.json", R"({"type": "liquid", "viscosity_pa_s": 0.001})"},
+    {"agar-motor", "crawl-neural.json", nullptr, nullptr},
+    {"agar-connectome", "connectome.json", nullptr, nullptr},
+    {"water-connectome", "connectome.json", R"({"type": "liquid", "viscosity_pa_s": 0.001})", "0.001"},
 };
 
 SpeedRow run_case(const Case& c, const std::string& backend, const SpeedOptions& options) {
   std::vector<std::string> settings = {"run.duration_s=" + nlohmann::json(options.duration).dump()};
   if (c.medium) settings.push_back(std::string("medium=") + c.medium);
+  if (c.dt_s) settings.push_back(std::string("solver.dt_s=") + c.dt_s);
   const scene::Scene scene = scene::load_scene(options.scenes / c.file, settings);
   const physics::Model model = physics::Model::worm(scene.physics);
   physics::State state = model.initial_state(scene.pose);

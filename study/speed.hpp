@@ -2,8 +2,9 @@
 // per scene and backend, and where its wall time goes. Three cases: the
 // motor circuit on agar (scenes/crawl-neural.json), the connectome on agar
 // (scenes/connectome.json) and the connectome in water (the same scene with
-// the medium a 1 mPa s liquid). Each runs on float, hls and rtl for a short
-// simulated time, from rest, through the run's own rig (run/rig.hpp) and
+// the medium a 1 mPa s liquid, at swim.json's 1 ms physics step). Each runs
+// on float, hls and rtl for a short simulated time, from rest, through the
+// run's own rig (run/rig.hpp) and
 // without writing outputs, so what is timed is the loop alone: the physics
 // steps, the engine (every call into the neural backend, host-port traffic
 // included) and the bridge (sensing, encoding, the motor decoder). Figures

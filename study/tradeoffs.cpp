@@ -143,17 +143,20 @@ std::vector<Setting> settings(bool quick) {
     k.formats = hls::Formats{.v_frac = v, .k_frac = kf};
     s.push_back({"word widths", "hls " + hls::format_name(*k.formats), k});
   }
-  // The scene's own settings (crawl-neural.json: 1 ms, 25 x 4, corotational,
-  // 100 sweeps) on the fixed-point twin, then cheaper variants of it.
+  // The scene's own settings (crawl-neural.json: a 2 ms physics step under
+  // the 1 ms neural step, 25 x 4, corotational, 100 sweeps) on the
+  // fixed-point twin, the defaults before them (one 1 ms physics step per
+  // neural step), then cheaper variants.
   Knobs defaults;
   defaults.backend = "hls";
-  defaults.dt = defaults.neural_dt = 1e-3;
+  defaults.dt = 2e-3;  // two 1 ms neural steps per physics step
+  defaults.neural_dt = 1e-3;
   defaults.rings = 25;
   defaults.contact_iterations = 100;
   s.push_back({"combined", "scene defaults (hls)", defaults});
-  Knobs shared = defaults;
-  shared.dt = 2e-3;  // two 1 ms neural steps per physics step
-  s.push_back({"combined", "scene defaults, physics dt 2 ms (hls)", shared});
+  Knobs single = defaults;
+  single.dt = 1e-3;
+  s.push_back({"combined", "scene defaults, physics dt 1 ms (hls)", single});
   Knobs cheap = with_dt(defaults, 2e-3);
   cheap.rings = 13;
   cheap.contact_iterations = 30;

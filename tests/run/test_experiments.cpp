@@ -209,10 +209,10 @@ TEST(Experiments, CrawlsThroughPillarsWithoutPassingThroughThem) {
 // Converged numerics (issue 15 item 5; docs/locomotion.md, "Converged
 // numerics"): the gait's frequency, wavelength and speed change by less than
 // 10 % when the numerics are refined, each refinement the reference for the
-// default: twice the rings, half the step (solver.dt_s and
-// driver.neural_dt_s both halved: the neural step must be a whole multiple of
-// the physics step, and halving only the physics step leaves the neural
-// dynamics' discretisation as it was), and the float backend against the
+// default: twice the rings, half the step (driver.neural_dt_s halved and
+// solver.dt_s, 2 ms under the 1 ms neural step on agar, brought down to it:
+// halving only the physics step leaves the neural dynamics' discretisation
+// as it was), and the float backend against the
 // fixed-point hls. Full 6 s runs as in the table there: 4 s runs move the
 // default's own figures by 3-6 % (0.876 Hz against 0.922) and put twice
 // the rings 11 % off in frequency, so the measure is not stable that short.
@@ -235,14 +235,17 @@ TEST(Convergence, AgarCrawlHoldsAtHalfTheStepAndOnFloat) {
   expect_gait_within(run("crawl-neural.json", {}, "float"), base, 0.1, kGait, "float against hls");
 }
 
-// Two neural steps per physics step: the body is stepped at 2 ms on the
-// mean theta of the two 1 ms neural intervals (docs/bridge.md). On agar the
-// gait holds (measured: frequency -0.7 %, wavelength 0.0 %, speed -1.1 %);
-// in water it does not (wavelength +12 %, speed -15 %: docs/performance.md),
-// so the swim keeps one step.
+// Two neural steps per physics step, the agar scenes' default: the body is
+// stepped at 2 ms on the mean theta of the two 1 ms neural intervals
+// (docs/bridge.md). Against one physics step per neural step the gait holds
+// (measured: frequency -0.7 %, wavelength 0.0 %, speed -1.1 %); in water it
+// does not (wavelength +12 %, speed -15 %: docs/performance.md), so the
+// swim keeps one step.
 TEST(Convergence, AgarCrawlHoldsWithTwoNeuralStepsPerPhysicsStep) {
-  expect_gait_within(run("crawl-neural.json"), run("crawl-neural.json", {"solver.dt_s=0.002", "driver.neural_dt_s=0.001"}),
-                     0.05, kGait, "a 2 ms physics step under the 1 ms neural step");
+  const nlohmann::json base = run("crawl-neural.json");
+  ASSERT_EQ(base["steps"].get<double>() * 2, base["neural_steps"].get<double>()) << "crawl-neural.json shares its physics step";
+  expect_gait_within(run("crawl-neural.json", {"solver.dt_s=0.001"}), base, 0.05, kGait,
+                     "a 2 ms physics step under the 1 ms neural step");
 }
 
 // The spring constants are per length of body (physics/params.hpp,

@@ -108,7 +108,11 @@ double axial_speed_mm_per_s(const std::vector<std::vector<double>>& rows, int no
 // membrane (tau 1.5 s) holds AVA up for seconds after the tap, and RIM,
 // following AVA, silences AVB: the worm reverses, for longer than the 0.2 s
 // tap, then crawls forward again, as in Rankin's tap assays (measured, tap
-// at 4 s: -0.059 mm/s over 4.2-6 s, +0.132 mm/s over 7-8 s).
+// at 4 s, hls: -0.023 mm/s over 4.2-6 s, +0.142 mm/s over 7-8 s, a
+// reversal of 0.056 mm). The float engine gives -0.024 mm/s and 0.076 mm
+// at every physics step from 0.5 to 2 ms; hls at 1 ms gave -0.059 mm/s,
+// its rounding near the A-type neurons' threshold (docs/navigation.md), so
+// the bounds ask for a reversal, not for that figure.
 TEST(SensoryExperiments, TapReversesAForwardCrawlForLongerThanTheTap) {
   nlohmann::json doc = scene_file("crawl-neural.json");
   doc["run"]["duration_s"] = 8.0;
@@ -126,7 +130,7 @@ TEST(SensoryExperiments, TapReversesAForwardCrawlForLongerThanTheTap) {
   const double after = axial_speed_mm_per_s(rows, ring, 4.2, 6.0);
   const double later = axial_speed_mm_per_s(rows, ring, 7.0, 8.0);
   std::printf("tap: %.3f mm/s over 4.2-6 s, %.3f mm/s over 7-8 s\n", after, later);
-  EXPECT_LT(after, -0.03) << "still backward 1.8 s after the tap";
+  EXPECT_LT(after, -0.015) << "still backward 1.8 s after the tap";
   EXPECT_GT(later, 0.03) << "forward again";
   // The summary's behaviour scores that one reversal: from the reversal
   // latency, ended within the run, nothing else (no turn).
@@ -137,7 +141,7 @@ TEST(SensoryExperiments, TapReversesAForwardCrawlForLongerThanTheTap) {
   EXPECT_GT(reversals[0]["end_s"].get<double>(), 5.0);
   EXPECT_LT(reversals[0]["end_s"].get<double>(), 7.0);
   EXPECT_TRUE(reversals[0]["ended"].get<bool>());
-  EXPECT_GT(reversals[0]["distance_mm"].get<double>(), 0.05);
+  EXPECT_GT(reversals[0]["distance_mm"].get<double>(), 0.04);
   EXPECT_TRUE(summary["behaviour"]["turns"].empty());
   EXPECT_EQ(summary["behaviour"]["heading"]["time_s"].size(), 17U);  // 0, 0.5, ..., 8 s
 }
