@@ -59,7 +59,7 @@ TEST(Experiments, AnteriorTouchReversesAForwardCrawl) {
 // Chalfie et al. 1985: without AVB (and PVC) forward crawling is weak.
 // Here it is lost: without AVB's gap drive the B-type neurons never reach
 // their bistable band, and nothing else drives them (measured: 0.00 mm
-// against 0.75 mm intact). The bounds hold for weak and for lost.
+// against 0.72 mm intact). The bounds hold for weak and for lost.
 TEST(Experiments, AblatingAvbWeakensForwardCrawling) {
   const nlohmann::json intact = run("crawl-neural.json");
   const nlohmann::json ablated = run("ablation-avb.json");
@@ -100,7 +100,7 @@ TEST(Experiments, AblatingTheATypesStopsBackwardButNotForward) {
 // Chalfie et al. 1985: without AVA (with AVD and AVE) backward movement is
 // weak. Here it is lost, as forward is without AVB: AVA's gap drive is what
 // brings the A-type neurons into their band (measured: 0.000 mm against
-// -0.543 mm intact).
+// -0.544 mm intact).
 TEST(Experiments, AblatingAvaWeakensBackwardCrawling) {
   const nlohmann::json intact = run("reverse-neural.json");
   const nlohmann::json ablated = run("reverse-neural.json", {R"(driver.ablate=["AVA"])"});
@@ -112,8 +112,8 @@ TEST(Experiments, AblatingAvaWeakensBackwardCrawling) {
 // Chalfie et al. 1985: the anterior touch response runs through AVD. With
 // AVD ablated the touch no longer reverses the worm; ALM and AVM still
 // inhibit AVB, so it stops. Measured on hls (touch-anterior.json, 2 uN at
-// 4 s): intact, reversal after 0.11 s at -0.086 mm/s; without AVD, no
-// reversal and +0.005 mm/s during the touch (0.138 before).
+// 4 s): intact, reversal after 0.10 s at -0.110 mm/s; without AVD, no
+// reversal and +0.005 mm/s during the touch (0.137 before).
 TEST(Experiments, AblatingAvdRemovesTheAnteriorTouchReversal) {
   const nlohmann::json intact = run("touch-anterior.json");
   const nlohmann::json ablated = run("touch-anterior.json", {R"(driver.ablate=["AVD"])"});
@@ -157,11 +157,11 @@ TEST(Experiments, GaitAdaptsFromWaterToAgar) {
 // Crawling through an array of pillars (scenes/pillars.json): from the
 // recorded node positions and the pillars' own geometry (not the solver's
 // gaps), no node ever gets inside a pillar beyond the contact solver's
-// tolerance (the floor's nodes go as deep, measured: 2.2 nm into pillars,
-// 4.2 nm into the floor over 6 s), the body does press against pillars, and
-// it gets through. Measured over 4 s: 0.67 mm along the start heading and
-// 0.91 mm displacement (crawl-neural.json without pillars: 0.34 mm and
-// 0.53 mm), a node on a pillar in 234 of the 401 frames.
+// tolerance (measured: 0.4 nm into pillars over 4 s), the body does press
+// against pillars, and it gets through. Measured over 4 s: 0.333 mm along
+// the start heading and 0.334 mm displacement (crawl-neural.json without
+// pillars: 0.475 mm and 0.479 mm), a node on a pillar in 111 of the 401
+// frames.
 TEST(Experiments, CrawlsThroughPillarsWithoutPassingThroughThem) {
   Scene scene = load_scene(fs::path(LOCKWORM_SCENES_DIR) / "pillars.json");
   scene.run.duration = 4.0;
@@ -255,13 +255,15 @@ TEST(Convergence, SwimmingHoldsWithTwiceTheRings) {
   expect_gait_within(run("swim.json", {"worm.rings=50"}), run("swim.json"), 0.1, kGait, "twice the rings");
 }
 
-// On agar frequency and wavelength hold with twice the rings (measured:
-// -6.9 %, -4.6 %), the speed does not (-12.9 %): the agar gait's mid-body
-// units drop a cycle in some runs and not in others, and which it does
-// changes with the rings as with a 1 % change of command_mV, so the speed
-// falls into two clusters over 25..100 rings instead of converging
-// (docs/locomotion.md). The speed bound is the next test, disabled until
-// the gait is phase-locked along the body.
+// On agar frequency and wavelength hold with twice the rings (measured
+// against the 50-ring run, at the scene's 2 ms physics step: 9.7 % and
+// 9.2 %, close to the bound), the speed does not converge: the agar gait's
+// mid-body units drop a cycle in some runs and not in others, and which it
+// does changes with the rings as with a 1 % change of command_mV, so the
+// speed falls into two clusters over 25..100 rings (docs/locomotion.md).
+// At 2 ms the two runs happen to land 7.8 % apart (11.0 % at 1 ms): the
+// speed bound is the next test, disabled until the gait is phase-locked
+// along the body, not while it passes by which cluster a run falls in.
 TEST(Convergence, AgarCrawlFrequencyAndWavelengthHoldWithTwiceTheRings) {
   expect_gait_within(run("crawl-neural.json", {"worm.rings=50"}), run("crawl-neural.json"), 0.1,
                      {"frequency_hz", "wavelength_body_lengths"}, "twice the rings");
