@@ -13,7 +13,8 @@ target_link_libraries(lockworm_stability_cell PUBLIC lockworm_physics PRIVATE lo
 add_executable(test_stability test_stability.cpp test_neural_stability.cpp)
 target_link_libraries(test_stability PRIVATE lockworm_stability_cell lockworm_bridge lockworm_run GTest::gtest_main
                       lockworm_warnings)
-target_compile_definitions(test_stability PRIVATE LOCKWORM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/scene")
+target_compile_definitions(test_stability PRIVATE LOCKWORM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/scene"
+                                                   LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(test_stability TEST_FILTER "*Fast*" PROPERTIES LABELS "stability-fast;system"
                      DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_stability TEST_FILTER "*Full*" PROPERTIES LABELS "stability-full" TIMEOUT 3600

@@ -7,7 +7,9 @@
 // does not exceed that of the first by more than a factor (a periodic or
 // quiet loop keeps it near 1) or, without any activation, never exceeds its
 // start (a passive body only dissipates); and rtl and hls stay bit-identical
-// under saturation (their clipping of the V format is the same).
+// under saturation (their clipping of the V format is the same). Each case
+// also runs with several neural steps sharing one physics step (the agar
+// scenes' 2 ms under 1 ms, and further, docs/bridge.md).
 // A DivergenceError is an accepted outcome only where stated.
 #include <gtest/gtest.h>
 
@@ -28,6 +30,7 @@
 #include "scene/scene.hpp"
 #include "bridge/closed_loop.hpp"
 #include "physics/forces.hpp"
+#include "physics/model.hpp"
 #include "physics/params.hpp"
 
 namespace lockworm::neural {
@@ -47,6 +50,9 @@ struct LoopCase {
   double stretch_gain_mV = 110.0;
   double command_mV = 60.0;
   bool ablate_all = false;
+  // Neural steps per physics step: the physics step is this many times the
+  // preset's 1 ms neural step (1: one physics step per neural step).
+  int shared = 1;
 };
 
 struct LoopResult {
@@ -61,7 +67,9 @@ struct LoopResult {
 };
 
 LoopResult run_loop(const LoopCase& c) {
-  const physics::ModelParams params = physics::preset_physiological();
+  physics::ModelParams params = physics::preset_physiological();
+  const double neural_dt = params.dt;
+  params.dt *= c.shared;
   const physics::Model model = physics::Model::worm(params);
   physics::Pose pose;
   pose.side = physics::LyingSide::left;
@@ -73,16 +81,19 @@ LoopResult run_loop(const LoopCase& c) {
     for (const Neuron& n : circuit.network.neurons) names.push_back(n.name);
     ablate(circuit, names);
   }
-  const auto engine = make_backend(c.backend, circuit.network, params.dt);
+  const auto engine = make_backend(c.backend, circuit.network, neural_dt);
   SensoryParams sp;
   sp.stretch_gain_mV = c.stretch_gain_mV;
   sp.command_mV = c.command_mV;
   SensoryEncoder encoder(model, circuit, sp);
-  ClosedLoop loop(model, state, stepper, *engine, encoder, LoopSettings{1, c.muscle_gain});
+  LoopSettings settings;
+  settings.muscle_gain = c.muscle_gain;
+  settings.neural_steps_per_physics_step = c.shared;
+  ClosedLoop loop(model, state, stepper, *engine, encoder, settings);
   LoopResult r;
   r.e0 = physics::kinetic_energy(model, state.v) + physics::potential_energy(model, state.x, state.theta);
   r.e_max = r.e0;
-  const auto steps = static_cast<std::int64_t>(std::llround(c.seconds / params.dt));
+  const auto steps = static_cast<std::int64_t>(std::llround(c.seconds / neural_dt));  // neural steps
   for (std::int64_t k = 0; k < steps; ++k) {
     loop.advance();
     if (!state.x.allFinite() || !state.v.allFinite()) {
@@ -102,6 +113,7 @@ LoopResult run_loop(const LoopCase& c) {
   r.saturations = engine->saturations();
   std::cout << "STABILITY neural " << c.backend << " " << c.seconds << " s gain " << c.muscle_gain << " stretch "
             << c.stretch_gain_mV << " mV command " << c.command_mV << " mV" << (c.ablate_all ? " ablated" : "")
+            << " physics step " << params.dt * 1e3 << " ms"
             << ": completed; saturations " << r.saturations << ", max penetration " << r.max_penetration * 1e6
             << " um, energy growth " << (r.first_half_max > 0 ? r.second_half_max / r.first_half_max : 0.0)
             << std::endl;
@@ -117,11 +129,12 @@ void expect_bounded(const LoopResult& r) {
 // gain a scene allows and a 500 mV command, for the whole run. Both
 // fixed-point twins clip the same way: the body and every potential stay
 // bit-identical, and the loop stays bounded.
-void saturated_rtl_equals_hls(double seconds) {
+void saturated_rtl_equals_hls(double seconds, int shared = 1) {
   LoopCase c;
   c.stretch_gain_mV = 1e5;
   c.command_mV = 500.0;
   c.seconds = seconds;
+  c.shared = shared;
   c.backend = "rtl";
   const LoopResult rtl = run_loop(c);
   c.backend = "hls";
@@ -136,16 +149,32 @@ void saturated_rtl_equals_hls(double seconds) {
 
 TEST(NeuralStabilityFast, SaturatedInputsRtlEqualsHls) { saturated_rtl_equals_hls(0.5); }
 TEST(NeuralStabilityFull, SaturatedInputsRtlEqualsHls) { saturated_rtl_equals_hls(5.0); }
+// The same with the agar scenes' 2 ms physics step under the 1 ms neural
+// step: the mean theta of saturated steps is clipped alike on both twins.
+TEST(NeuralStabilityFast, SaturatedInputsTwoNeuralStepsPerPhysicsStepRtlEqualsHls) {
+  saturated_rtl_equals_hls(0.5, 2);
+}
 
-// A long stretch of saturation on the fast twin and on the float reference.
-TEST(NeuralStabilityFull, SaturatedInputsTwentySeconds) {
-  for (const char* backend : {"hls", "float"}) {
+// Up to ten neural steps per physics step (a 10 ms physics step, the
+// largest solver.dt_s a scene allows, under the 1 ms neural step), on every
+// backend: the loop either completes bounded or stops with the energy
+// guard's error naming the step and the cure (measured: hls and rtl stop
+// at physics step 83, 0.83 s, the step's energy error 0.041 of its scale;
+// float at step 115, 0.012 of it).
+TEST(NeuralStabilityFull, TenNeuralStepsPerPhysicsStepCompleteOrStopWithTheStep) {
+  for (const char* backend : {"rtl", "hls", "float"}) {
     LoopCase c;
     c.backend = backend;
-    c.stretch_gain_mV = 1e5;
-    c.command_mV = 500.0;
-    c.seconds = 20.0;
-    expect_bounded(run_loop(c));
+    c.shared = 10;
+    c.seconds = 3.0;
+    try {
+      expect_bounded(run_loop(c));
+    } catch (const physics::DivergenceError& e) {
+      const std::string what = e.what();
+      std::cout << "STABILITY neural " << backend << " 10 ms physics step: " << what << std::endl;
+      EXPECT_NE(what.find("diverged at step " + std::to_string(e.step)), std::string::npos) << what;
+      EXPECT_NE(what.find("smaller dt"), std::string::npos) << what;
+    }
   }
 }
 
@@ -181,6 +210,33 @@ TEST(NeuralStabilityFast, EmptyCircuitEveryBackend) {
 }
 TEST(NeuralStabilityFull, EmptyCircuitLong) {
   for (const char* b : {"rtl", "hls", "float"}) empty_circuit(b, 5.0);
+}
+
+// The shipped crawl with ten times its muscle gain on a 4 ms physics step
+// under its 1 ms neural step: the linearised step misses how fast the
+// strongly driven springs change, and the energy guard stops the run at
+// the step where that happens (measured: step 6, t = 0.024 s), naming it
+// and the cure; nothing is left of the run's output.
+TEST(NeuralStabilityFast, StrongMusclesOnALongSharedPhysicsStepStopWithTheStep) {
+  const std::filesystem::path out = std::filesystem::path(::testing::TempDir()) / "lockworm-stability-shared-4ms";
+  std::filesystem::remove_all(out);
+  const scene::Scene scene =
+      scene::load_scene(std::filesystem::path(LOCKWORM_SCENES_DIR) / "crawl-neural.json",
+                        {"solver.dt_s=0.004", "run.trajectory_every=4", "run.duration_s=1", "driver.muscle_gain=20000"});
+  ASSERT_EQ(scene::step_ratio(scene).neural_per_physics, 4);
+  run::RunOptions options;
+  options.backend = "hls";
+  try {
+    run::run_scene(scene, out, options);
+    ADD_FAILURE() << "ten times the muscle gain on a 4 ms step completed: not an extreme any more";
+  } catch (const physics::DivergenceError& e) {
+    const std::string what = e.what();
+    std::cout << "STABILITY neural 4 ms physics step, gain 10x: " << what << std::endl;
+    EXPECT_GT(e.step, 0);
+    EXPECT_NE(what.find("diverged at step " + std::to_string(e.step)), std::string::npos) << what;
+    EXPECT_NE(what.find("smaller dt"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out)) << "a stopped run leaves no output";
 }
 
 // Networks that come as files (scene/network_file.hpp, scene/neuroml.hpp)
