@@ -1,6 +1,6 @@
 # Thin wrapper over the CMake presets: installs missing Debian packages, then
 # configures, builds and runs. The build tree is build/.
-.PHONY: all deps build demo install soak test sanitize fuzz fuzz-build bench stability tradeoffs gait chemotaxis thermotaxis clean
+.PHONY: all deps build demo install soak test sanitize fuzz fuzz-build bench stability tradeoffs gait chemotaxis thermotaxis habituation clean
 
 # The main job: the motor circuit of real neurons on the RTL engine, in closed
 # loop with the body (about 7 s).
@@ -81,16 +81,22 @@ gait: build
 
 # The chemotaxis plate assay on hls, 10 worms of 60 s, intact and with the
 # attractant's sensing neurons ablated: rewrites docs/chemotaxis*.csv and
-# .svg (about 10 minutes; docs/navigation.md).
+# .svg (about 5 minutes; docs/navigation.md).
 chemotaxis: build
 	build/bin/lockworm bench chemotaxis --csv docs/chemotaxis.csv --svg docs/chemotaxis.svg
 	build/bin/lockworm bench chemotaxis --ablate ASEL,ASER --csv docs/chemotaxis-ablated.csv --svg docs/chemotaxis-ablated.svg
 
 # Its thermotaxis twin on scenes/thermotaxis.json, intact and without AFD:
-# docs/thermotaxis*.csv and .svg (about 10 minutes; docs/navigation.md).
+# docs/thermotaxis*.csv and .svg (about 5 minutes; docs/navigation.md).
 thermotaxis: build
 	build/bin/lockworm bench thermotaxis --csv docs/thermotaxis.csv --svg docs/thermotaxis.svg
 	build/bin/lockworm bench thermotaxis --ablate AFD --csv docs/thermotaxis-ablated.csv --svg docs/thermotaxis-ablated.svg
+
+# Tap habituation in behaviour on hls: trains of six 2 uN taps every 10 s
+# and every 40 s, five worms each: rewrites docs/habituation.csv and .svg
+# (about 4 minutes; docs/navigation.md).
+habituation: build
+	build/bin/lockworm bench habituation --csv docs/habituation.csv --svg docs/habituation.svg
 
 clean:
 	rm -rf build

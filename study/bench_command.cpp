@@ -70,6 +70,21 @@ std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app) {
   plate(c->thermotaxis, th, "Neural scene with a temperature field (default scenes/thermotaxis.json)", "thermotaxis");
   c->thermotaxis->add_option("--band", th.band_K, "Within this of the cultivation temperature counts as at it, K (default 0.5)")
       ->check(CLI::PositiveNumber);
+
+  c->habituation = c->bench->add_subcommand(
+      "habituation", "Tap trains at several intervals: the reversal each tap gives, habituated; a CSV and an SVG");
+  HabituationOptions& hb = c->habituation_options;
+  c->habituation->add_option("--scene", hb.scene, "Neural scene that crawls forward (default scenes/crawl-neural.json)");
+  c->habituation->add_option("--intervals", hb.intervals_s, "Tap intervals, onset to onset, s (default 10,40)")
+      ->delimiter(',');
+  c->habituation->add_option("--taps", hb.taps, "Taps in each train (default 6)");
+  c->habituation->add_option("--force", hb.force_uN, "Force of each tap, uN (default 2)");
+  c->habituation->add_option("--worms", hb.worms, "Worms per interval, each starting its train 1/N s later (default 5)");
+  c->habituation->add_option("--backend", hb.backend, "Neural backend (default hls)")
+      ->check(CLI::IsMember({"hls", "rtl", "float"}));
+  c->habituation->add_option("--csv", hb.csv, "Per-tap CSV (default habituation.csv)");
+  c->habituation->add_option("--svg", hb.svg, "Plot of the mean reversal per tap (default habituation.svg)");
+  c->habituation->add_flag("-q,--quiet", c->quiet, "No progress lines");
   return c;
 }
 
@@ -97,6 +112,18 @@ int run_bench_command(const BenchCommand& command) {
               << r.mean_start_offset_K << " to " << r.mean_final_offset_K << " K, ended at it " << r.in_band_fraction
               << ", tracking " << r.mean_tracking_fraction << "; " << options.csv.string() << ", "
               << options.svg.string() << '\n';
+    return 0;
+  }
+  if (*command.habituation) {
+    HabituationOptions options = command.habituation_options;
+    if (!command.quiet) options.on_progress = progress;
+    const HabituationResult r = run_habituation(options);
+    for (const HabituationSeries& s : r.series) {
+      std::cout << "habituation: taps every " << s.interval_s << " s, mean reversal per tap (mm):";
+      for (double m : s.mean_mm) std::cout << ' ' << m;
+      std::cout << "; taps 2.." << s.mean_mm.size() << " keep " << 100.0 * s.retained << " % of the first\n";
+    }
+    std::cout << "habituation: " << options.csv.string() << ", " << options.svg.string() << '\n';
     return 0;
   }
   if (*command.gait) {

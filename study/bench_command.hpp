@@ -9,6 +9,7 @@
 
 #include "study/chemotaxis.hpp"
 #include "study/gait.hpp"
+#include "study/habituation.hpp"
 #include "study/speed.hpp"
 #include "study/thermotaxis.hpp"
 #include "study/tradeoffs.hpp"
@@ -22,16 +23,18 @@ struct BenchCommand {
   CLI::App* speed = nullptr;
   CLI::App* chemotaxis = nullptr;
   CLI::App* thermotaxis = nullptr;
+  CLI::App* habituation = nullptr;
   StudyOptions options;
   GaitOptions gait_options;
   SpeedOptions speed_options;
   ChemotaxisOptions chemotaxis_options;
   ThermotaxisOptions thermotaxis_options;
+  HabituationOptions habituation_options;
   bool quiet = false;
 };
 
-// Adds `bench` with its `tradeoffs`, `gait`, `speed`, `chemotaxis` and
-// `thermotaxis` subcommands to app.
+// Adds `bench` with its `tradeoffs`, `gait`, `speed`, `chemotaxis`,
+// `thermotaxis` and `habituation` subcommands to app.
 std::unique_ptr<BenchCommand> add_bench_command(CLI::App& app);
 // Runs it after parsing; returns the exit code. Errors are StudyError
 // (bad option, naming it) or the simulator's.

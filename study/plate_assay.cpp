@@ -37,9 +37,7 @@ PlateTrack run_plate_worm(const PlateOptions& options, int k) {
       "worm.heading_deg=" + nlohmann::json(w.heading_deg).dump(),
       "run.seed=" + std::to_string((options.seed + static_cast<std::uint64_t>(k)) % 2147483647)};
   if (!options.ablate.empty()) settings.push_back("driver.ablate=" + nlohmann::json(options.ablate).dump());
-  // A track frame every 0.1 s, whatever the scene's physics step.
-  const double dt = scene::load_scene(options.scene, settings).physics.dt;
-  settings.push_back("run.trajectory_every=" + std::to_string(std::max<long long>(1, std::llround(0.1 / dt))));
+  settings.push_back(trajectory_every_setting(options.scene, settings, 0.1));  // a track frame every 0.1 s
   const scene::Scene scene = scene::load_scene(options.scene, settings);
   const fs::path out = fs::temp_directory_path() / ("lockworm-plate-" + std::to_string(::getpid()) + "-" + std::to_string(k));
   fs::remove_all(out);

@@ -1,5 +1,6 @@
 #include "study/study_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -32,6 +33,12 @@ void require_output_folders(std::initializer_list<std::filesystem::path> outputs
     if (!std::filesystem::is_directory(parent))
       throw StudyError(p.string() + ": folder " + parent.string() + " does not exist");
   }
+}
+
+std::string trajectory_every_setting(const std::filesystem::path& scene, const std::vector<std::string>& settings,
+                                     double seconds) {
+  const double dt = scene::load_scene(scene, settings).physics.dt;
+  return "run.trajectory_every=" + std::to_string(std::max<long long>(1, std::llround(seconds / dt)));
 }
 
 std::ofstream open_csv(const std::filesystem::path& file, const std::vector<std::string>& columns) {

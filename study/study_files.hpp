@@ -22,6 +22,11 @@ void require_positive_duration(double seconds);
 // Throws StudyError naming the first output whose folder does not exist.
 void require_output_folders(std::initializer_list<std::filesystem::path> outputs);
 
+// The run.trajectory_every setting that records a frame every `seconds` of
+// the scene (as changed by `settings`), whatever its physics step.
+std::string trajectory_every_setting(const std::filesystem::path& scene, const std::vector<std::string>& settings,
+                                     double seconds);
+
 // Opens the CSV and writes its header line (6 significant digits after it);
 // throws StudyError("--csv: cannot write ...").
 std::ofstream open_csv(const std::filesystem::path& file, const std::vector<std::string>& columns);

@@ -85,6 +85,8 @@ lockworm_test(test_gait_sweep SOURCES study/test_gait_sweep.cpp LIBS lockworm_st
 lockworm_test(test_chemotaxis_assay SOURCES study/test_chemotaxis_assay.cpp LIBS lockworm_study LABELS system)
 target_compile_definitions(test_gait_sweep PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 target_compile_definitions(test_chemotaxis_assay PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+lockworm_test(test_habituation_assay SOURCES study/test_habituation_assay.cpp LIBS lockworm_study LABELS system)
+target_compile_definitions(test_habituation_assay PRIVATE LOCKWORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 # `lockworm bench speed`'s table at a tiny duration (its structure, never its
 # figures) and its option errors; skipped without the connectome tables.
 add_test(NAME bench_speed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/bench_speed_test.sh $<TARGET_FILE:lockworm>

@@ -255,5 +255,10 @@ check "bench chemotaxis --worms 0 exits non-zero and names --worms" "[ $? -ne 0 
 check "bench chemotaxis on a scene without a chemical source names it" \
   "[ $? -ne 0 ] && grep -qF -- 'short-crawl.json' '$work/stderr' && [ ! -e '$work/ct.csv' ] && [ ! -e '$work/ct.svg' ]"
 
+# lockworm bench habituation likewise, from the command line.
+"$bin" bench habituation --intervals 10,1 --csv "$work/hb.csv" --svg "$work/hb.svg" -q >/dev/null 2>"$work/stderr"
+check "bench habituation --intervals 10,1 exits non-zero and names --intervals" \
+  "[ $? -ne 0 ] && grep -qF -- '--intervals: 1 s is not allowed' '$work/stderr' && [ ! -e '$work/hb.csv' ]"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
