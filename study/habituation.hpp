@@ -2,7 +2,7 @@
 // after Rankin, Beck & Chiba 1990: trains of taps at two or more
 // inter-stimulus intervals, scored on what the worm does, not on a neuron.
 // Each worm is its own run of one forward-crawling scene with a train of
-// equal taps; a tap's response is the distance the worm reverses in the
+// equal taps (in place of the scene's own stimuli); a tap's response is the distance the worm reverses in the
 // reversals (analysis/behaviour.hpp, the run's summary) that start within
 // `window_s` after it. How far a tap reverses the worm depends on the
 // phase of the crawl it meets, so each worm's train starts a fraction of a
