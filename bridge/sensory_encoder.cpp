@@ -135,7 +135,8 @@ void SensoryEncoder::encode(const physics::State& state, const SenseLevels& sens
     const std::vector<double>& other = p.ventral ? dorsal : ventral;
     double sum = 0.0;
     for (int s : fields_[i]) sum += 0.5 * (own[static_cast<std::size_t>(s)] - other[static_cast<std::size_t>(s)]);
-    drive[static_cast<std::size_t>(p.neuron)] += params_.stretch_gain_mV * sum / static_cast<double>(fields_[i].size());
+    const double gain = p.gain_mV.value_or(params_.stretch_gain_mV);
+    drive[static_cast<std::size_t>(p.neuron)] += gain * sum / static_cast<double>(fields_[i].size());
   }
   for (const neural::SensoryNeuron& t : circuit_.sensors)
     drive[static_cast<std::size_t>(t.neuron)] += gain(t.sense) * level(senses, t.sense);

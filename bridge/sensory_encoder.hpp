@@ -16,7 +16,9 @@
 namespace lockworm::bridge {
 
 struct SensoryParams {
-  double stretch_gain_mV = 110.0;  // drive per unit of differential strain (sensed side - other side) / 2
+  // Drive per unit of differential strain (sensed side - other side) / 2;
+  // a proprioceptor's own gain_mV replaces it for that receptor.
+  double stretch_gain_mV = 110.0;
   double command_mV = 60.0;        // drive of the command interneurons (AVB forward, AVA backward)
   neural::SenseGains senses;
   int command = 1;                 // +1 forward (AVB), -1 backward (AVA), 0 none

@@ -211,10 +211,10 @@ Circuit motor_circuit(const MotorCircuitOptions& options) {
     const double front = static_cast<double>(u) / units;
     const double back = static_cast<double>(u + 1) / units;
     // Own side's stretch: a dorsal neuron senses the dorsal muscles.
-    c.proprioceptors.push_back({db, false, front, std::min(1.0, front + field)});
-    c.proprioceptors.push_back({vb, true, front, std::min(1.0, front + field)});
-    c.proprioceptors.push_back({da, false, std::max(0.0, back - field), back});
-    c.proprioceptors.push_back({va, true, std::max(0.0, back - field), back});
+    c.proprioceptors.push_back({db, false, front, std::min(1.0, front + field), std::nullopt});
+    c.proprioceptors.push_back({vb, true, front, std::min(1.0, front + field), std::nullopt});
+    c.proprioceptors.push_back({da, false, std::max(0.0, back - field), back, std::nullopt});
+    c.proprioceptors.push_back({va, true, std::max(0.0, back - field), back, std::nullopt});
 
     net.gap.push_back({avb, db, b_gap});
     net.gap.push_back({avb, vb, b_gap * 39.0 / 16.0});
@@ -286,8 +286,8 @@ Circuit connectome_circuit(const std::filesystem::path& dir) {
     // from its soma towards the tail, A-type towards the head.
     const double at = position(n.name);
     const int id = static_cast<int>(i);
-    if (db || vb) c.proprioceptors.push_back({id, vb, at, std::min(1.0, at + field)});
-    else c.proprioceptors.push_back({id, va, std::max(0.0, at - field), at});
+    if (db || vb) c.proprioceptors.push_back({id, vb, at, std::min(1.0, at + field), std::nullopt});
+    else c.proprioceptors.push_back({id, va, std::max(0.0, at - field), at, std::nullopt});
   }
   assign_named_roles(c);
   return c;

@@ -55,6 +55,10 @@ struct Proprioceptor {
   bool ventral = false;   // senses the ventral (else dorsal) muscles' stretch
   double from = 0.0;      // receptive field along the body, 0 = head, 1 = tail
   double to = 0.0;
+  // mV of drive per unit of differential strain; unset: the scene's
+  // driver.stretch_gain_mV. Lets one class of receptors (the A-type, say)
+  // keep its gain while another's is changed.
+  std::optional<double> gain_mV;
 };
 
 // What a sensory neuron responds to. The encoder turns each into drive

@@ -97,6 +97,7 @@ neural::Circuit parse_network(const std::string& document, const std::string& so
       pr.from = p.number("from", 0.0, 0.0, 1.0, "0..1 (0 = head)");
       pr.to = p.number("to", 1.0, 0.0, 1.0, "0..1 (1 = tail)");
       if (!(pr.from < pr.to)) p.fail(p.key_path("to"), "must be beyond from (the field runs from..to along the body)");
+      if (p.has("gain_mV")) pr.gain_mV = p.number("gain_mV", 0.0, -1e5, 1e5, "-1e5..1e5 mV per unit strain");
       p.finish();
       c.proprioceptors.push_back(pr);
     } else {
@@ -189,8 +190,11 @@ void write_network(const neural::Circuit& c, const std::string& description, std
     for (const neural::SensoryNeuron& s : c.sensors)
       if (s.neuron == id) once(o, "sense", neural::sense_key(s.sense), n.name);
     for (const neural::Proprioceptor& p : c.proprioceptors)
-      if (p.neuron == id)
-        once(o, "proprioceptor", {{"side", p.ventral ? "ventral" : "dorsal"}, {"from", p.from}, {"to", p.to}}, n.name);
+      if (p.neuron == id) {
+        ordered field = {{"side", p.ventral ? "ventral" : "dorsal"}, {"from", p.from}, {"to", p.to}};
+        if (p.gain_mV) field["gain_mV"] = *p.gain_mV;
+        once(o, "proprioceptor", field, n.name);
+      }
     neurons.push_back(std::move(o));
   }
   std::vector<ordered> chemical, gap, muscle;

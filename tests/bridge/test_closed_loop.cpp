@@ -225,6 +225,30 @@ TEST(SensoryEncoder, StretchSignsFollowTheBend) {
   EXPECT_EQ(drive[static_cast<std::size_t>(net.find("AVA"))], 0.0);
 }
 
+// A receptor with a gain of its own (the network file's proprioceptor
+// gain_mV) is driven by that gain times the same strain; every other
+// neuron keeps the scene's gain.
+TEST(SensoryEncoder, AReceptorsOwnGainReplacesTheScenes) {
+  World w(Kind::hls, motor_circuit());
+  for (int k = 0; k < 200; ++k) w.loop.advance();  // a bent, crawling body
+  Circuit own = motor_circuit();
+  const int db6 = own.network.find("DB_u6");
+  for (neural::Proprioceptor& p : own.proprioceptors)
+    if (p.neuron == db6) p.gain_mV = 100.0;  // against the scene's 250
+  const SensoryEncoder encoder(w.model, own, World::sensory(1));
+  std::vector<double> shared, separate;
+  w.encoder.encode(w.state, bridge::SenseLevels{}, shared);
+  encoder.encode(w.state, bridge::SenseLevels{}, separate);
+  ASSERT_EQ(shared.size(), separate.size());
+  ASSERT_NE(shared[static_cast<std::size_t>(db6)], 0.0) << "the body is not bent at DB_u6's field";
+  EXPECT_NEAR(separate[static_cast<std::size_t>(db6)], 0.4 * shared[static_cast<std::size_t>(db6)],
+              1e-12 * std::abs(shared[static_cast<std::size_t>(db6)]));
+  for (std::size_t i = 0; i < shared.size(); ++i) {
+    if (static_cast<int>(i) == db6) continue;
+    EXPECT_EQ(separate[i], shared[i]) << own.network.neurons[i].name;
+  }
+}
+
 // The motor circuit's gait on agar, 6 s of closed loop on the hls backend
 // (the rtl gives the same bits, above): AVB drive gives a head-to-tail wave
 // and forward motion, AVA drive the mirror image, with no oscillator in the

@@ -24,7 +24,9 @@ std::string written(const neural::Circuit& c) {
 }
 
 TEST(NetworkFile, TheMotorCircuitComesBackFieldByField) {
-  const neural::Circuit a = neural::motor_circuit();
+  neural::Circuit a = neural::motor_circuit();
+  // One receptor with a gain of its own, which the file must carry too.
+  a.proprioceptors.front().gain_mV = 140.0;
   const neural::Circuit b = parse_network(written(a), "motor.json");
   EXPECT_EQ(b.name, a.name);
   const neural::Network &x = a.network, &y = b.network;
@@ -72,7 +74,8 @@ TEST(NetworkFile, TheMotorCircuitComesBackFieldByField) {
   for (const neural::Proprioceptor& p : a.proprioceptors) {
     bool found = false;
     for (const neural::Proprioceptor& q : b.proprioceptors)
-      found |= q.neuron == p.neuron && q.ventral == p.ventral && q.from == p.from && q.to == p.to;
+      found |= q.neuron == p.neuron && q.ventral == p.ventral && q.from == p.from && q.to == p.to &&
+               q.gain_mV == p.gain_mV;
     EXPECT_TRUE(found) << x.neurons[static_cast<std::size_t>(p.neuron)].name;
   }
   ASSERT_EQ(b.sensors.size(), a.sensors.size());
@@ -121,6 +124,8 @@ TEST(NetworkFile, BadFilesNameTheKeyAndWhatIsAllowed) {
       {kHead + R"("neurons": [{"name": "A", "command": "sideways"}]})", "neurons[0].command: 'sideways' is not allowed"},
       {kHead + R"("neurons": [{"name": "A", "proprioceptor": {"side": "dorsal", "from": 0.5, "to": 0.2}}]})",
        "neurons[0].proprioceptor.to: must be beyond from"},
+      {kHead + R"("neurons": [{"name": "A", "proprioceptor": {"side": "dorsal", "from": 0, "to": 1, "gain_mV": 1e6}}]})",
+       "neurons[0].proprioceptor.gain_mV: 1e+06 is out of range; allowed: -1e5..1e5 mV per unit strain"},
       {kHead + R"("neurons": [{"name": "A", "capacitance_pF": 0}]})", "neurons[0].capacitance_pF: 0 is out of range"},
       {kHead + R"("neurons": [{"name": "A"}], "chemical": [{"pre": "A", "post": "B", "class": "excitatory", "nS": 1}]})",
        "net.json: chemical[0].post: 'B' is not a neuron of this network"},
