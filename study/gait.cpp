@@ -72,9 +72,9 @@ PublishedSet published(const physics::BodyParams& body, double agar_load) {
 
 GaitPoint run_load(const GaitOptions& options, const std::string& medium_json, std::size_t index) {
   std::vector<std::string> settings = {"run.duration_s=" + nlohmann::json(options.duration).dump(),
-                                       "solver.dt_s=" + nlohmann::json(options.physics_dt_s).dump(),
-                                       "run.trajectory_every=" + std::to_string(options.trajectory_every)};
+                                       "solver.dt_s=" + nlohmann::json(options.physics_dt_s).dump()};
   if (!medium_json.empty()) settings.push_back("medium=" + medium_json);
+  settings.push_back(trajectory_every_setting(options.scene, settings, 0.01));  // a frame every 10 ms
   const scene::Scene scene = scene::load_scene(options.scene, settings);
   GaitPoint g;
   g.medium = scene.resolved["medium"]["type"].get<std::string>();

@@ -29,7 +29,6 @@ struct GaitOptions {
   // swim by 15 % against 1 ms (docs/tradeoffs.md), so the sweep uses the
   // step that holds at its fast end.
   double physics_dt_s = 1e-3;
-  int trajectory_every = 10;      // a frame every 10 ms at that step
   std::string backend = "hls";
   std::filesystem::path csv = "docs/gait.csv";
   std::filesystem::path svg = "docs/gait.svg";
