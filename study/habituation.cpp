@@ -42,9 +42,14 @@ void check(const HabituationOptions& o) {
     throw StudyError("--force: " + number(o.force_uN) + " uN is not allowed; allowed: > 0 to 10000 uN");
 }
 
+// Worm k of N starts its train k / N s after the first worm.
+double first_tap(const HabituationOptions& o, int worm) {
+  return o.first_tap_s + static_cast<double>(worm) / static_cast<double>(o.worms);
+}
+
 // One worm's train of taps: the reversal distance of each tap's response.
 std::vector<double> run_train(const HabituationOptions& o, double interval, int worm) {
-  const double first = o.first_tap_s + static_cast<double>(worm) / static_cast<double>(o.worms);
+  const double first = first_tap(o, worm);
   nlohmann::json taps = nlohmann::json::array();
   for (int k = 0; k < o.taps; ++k)
     taps.push_back({{"type", "tap"}, {"time_s", first + k * interval}, {"force_uN", o.force_uN}});
@@ -152,8 +157,7 @@ HabituationResult run_habituation(const HabituationOptions& options) {
   for (const HabituationSeries& s : r.series)
     for (int worm = 0; worm < options.worms; ++worm)
       for (int k = 0; k < options.taps; ++k) {
-        const double first = options.first_tap_s + static_cast<double>(worm) / static_cast<double>(options.worms);
-        csv << s.interval_s << ',' << worm << ',' << k + 1 << ',' << first + k * s.interval_s << ','
+        csv << s.interval_s << ',' << worm << ',' << k + 1 << ',' << first_tap(options, worm) + k * s.interval_s << ','
             << s.reversal_mm[static_cast<std::size_t>(worm)][static_cast<std::size_t>(k)] << '\n';
       }
   if (!csv) throw StudyError("--csv: write failed: " + options.csv.string());
