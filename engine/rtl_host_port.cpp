@@ -147,7 +147,7 @@ RtlHostPort::RtlHostPort(const RtlOptions& options, const hls::Formats& formats)
   }
   budget_ = options.cycle_budget != 0
                 ? options.cycle_budget
-                : hls::step_cycles(hls::kMaxNeurons, hls::kMaxMuscles, hls::kMaxEntries);
+                : hls::step_cycles_at_most(hls::kMaxNeurons, hls::kMaxMuscles, hls::kMaxEntries);
   top_->eval(0, pins_);
   for (int i = 0; i < 4; ++i) tick();
   pins_.rst_n = 1;

@@ -17,11 +17,15 @@ i64 sat64(i64 x, int width) { return saturate(x, width); }
 // Clamp an end pointer to the entry memory, as the RTL does.
 int clamp_end(uint16_t end) { return end > kMaxEntries ? kMaxEntries : end; }
 
+// A row's sums, exact: the RTL's accumulators are wide enough for a full
+// entry memory (16384 products of at most 42 bits fit 56 bits), so a row's
+// entries may be summed in any order and in any number of lanes. Each sum is
+// saturated once, to S or P, when the row is complete.
 struct Sums {
-  i64 exc = 0;  // S
-  i64 inh = 0;  // S
-  i64 g = 0;    // K-scaled sum of gap weights, SWidth wide
-  i64 gv = 0;   // P
+  i64 exc = 0;
+  i64 inh = 0;
+  i64 g = 0;  // sum of gap weights (K)
+  i64 gv = 0;
 };
 
 // A stored word as the RTL holds it: its low `width` bits, sign-extended.
@@ -36,7 +40,8 @@ int32_t output_q(const EngineConfig& config, int neuron, int32_t v, bool on) {
 
 // The kernel at one set of formats. Every product and sum is formed exactly
 // in int64 (the widest, a K*K product at k_frac 19, is 42 bits) and then
-// saturated to its format, in the order of docs/neural-engine.md.
+// saturated to its format, in the order of docs/neural-engine.md; a row's
+// sums saturate once, when the row is complete.
 template <int VFrac, int KFrac>
 void engine_step_q(const EngineConfig& config, EngineState& state) {
   constexpr Formats F{VFrac, KFrac};
@@ -70,14 +75,14 @@ neurons:
       const int32_t v_pre = word(state.v[pre], VW);
       switch (entry_kind(e)) {
         case kKindExc:
-          sums.exc = sat64(sums.exc + i64{w} * output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0), SW);
+          sums.exc += i64{w} * output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0);
           break;
         case kKindInh:
-          sums.inh = sat64(sums.inh + i64{w} * output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0), SW);
+          sums.inh += i64{w} * output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0);
           break;
         case kKindGap:
-          sums.g = sat64(sums.g + w, SW);
-          sums.gv = sat64(sums.gv + i64{w} * v_pre, PW);
+          sums.g += w;
+          sums.gv += i64{w} * v_pre;
           break;
         default:  // reserved kind: no effect
           break;
@@ -87,9 +92,10 @@ neurons:
     const int32_t k_leak = word(config.k_leak[n], KW);
     const int32_t e_leak = word(config.e_leak[n], VW);
     const int32_t i_ext = word(state.i_ext[n], VW);
-    const int32_t s_exc = sat(round_shift(sums.exc, KF), KW);
-    const int32_t s_inh = sat(round_shift(sums.inh, KF), KW);
-    const int32_t g = sat(sums.g, KW);
+    const int32_t s_exc = sat(round_shift(sat64(sums.exc, SW), KF), KW);
+    const int32_t s_inh = sat(round_shift(sat64(sums.inh, SW), KF), KW);
+    const int32_t g = sat(sat64(sums.g, SW), KW);
+    const i64 gv = sat64(sums.gv, PW);
     const int32_t d_leak = sat(i64{e_leak} - v + i_ext, VW);
     const int32_t d_exc = sat(i64{e_exc} - v, VW);
     const int32_t d_inh = sat(i64{e_inh} - v, VW);
@@ -97,7 +103,7 @@ neurons:
     i64 acc = sat64(i64{k_leak} * d_leak, PW);
     acc = sat64(acc + i64{s_exc} * d_exc, PW);
     acc = sat64(acc + i64{s_inh} * d_inh, PW);
-    acc = sat64(acc + sums.gv, PW);
+    acc = sat64(acc + gv, PW);
     acc = sat64(acc - i64{g} * v, PW);
     const int32_t v_next = sat(i64{v} + round_shift(acc, KF), VW);
 
@@ -124,7 +130,7 @@ commit:
 muscles:
   for (int m = 0; m < kMaxMuscles; ++m) {
     if (m >= n_muscles) break;
-    i64 drive_sum = 0;  // S
+    i64 drive_sum = 0;  // exact, as a neuron's sums
     const int end = clamp_end(config.muscle_row_end[m]);
   muscle_entries:
     for (int k = 0; k < kMaxEntries; ++k) {
@@ -133,12 +139,10 @@ muscles:
       const uint32_t e = config.entry[ptr++];
       const int pre = entry_index(F, e);
       const int32_t v_pre = word(state.v[pre], VW);
-      drive_sum = sat64(drive_sum + i64{entry_weight(F, e)} *
-                                        output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0),
-                        SW);
+      drive_sum += i64{entry_weight(F, e)} * output_q<VFrac, KFrac>(config, pre, v_pre, state.on[pre] != 0);
     }
     const int32_t theta = word(state.theta[m], KW);
-    const int32_t drive = sat(round_shift(drive_sum, KF), KW);
+    const int32_t drive = sat(round_shift(sat64(drive_sum, SW), KF), KW);
     const int32_t diff = sat(i64{drive} - theta, KW);
     int32_t next = sat(i64{theta} + round_shift(i64{alpha} * diff, KF), KW);
     if (next < 0) next = 0;

@@ -31,22 +31,40 @@ uint32_t region_depth(uint32_t region) {
 
 }  // namespace
 
-int entries_visited(const EngineConfig& c) {
+namespace {
+
+// The row-end walk both counts share: f(length) for every row, in order.
+template <class F>
+void walk_rows(const EngineConfig& c, F&& row) {
   int ptr = 0;
+  const auto visit = [&](uint16_t row_end) {
+    const int end = std::min<int>(row_end, kMaxEntries);
+    row(std::max(0, end - ptr));
+    ptr = std::max(ptr, end);
+  };
   const int n = std::min<int>(c.n_neurons, kMaxNeurons);
   const int m = std::min<int>(c.n_muscles, kMaxMuscles);
-  for (int i = 0; i < n; ++i) ptr = std::max(ptr, std::min<int>(c.row_end[i], kMaxEntries));
-  for (int i = 0; i < m; ++i) ptr = std::max(ptr, std::min<int>(c.muscle_row_end[i], kMaxEntries));
-  return ptr;
+  for (int i = 0; i < n; ++i) visit(c.row_end[i]);
+  for (int i = 0; i < m; ++i) visit(c.muscle_row_end[i]);
 }
 
-uint32_t step_cycles(int neurons, int muscles, int entries) {
-  return static_cast<uint32_t>(entries + neurons + muscles + 20);
+}  // namespace
+
+int entries_visited(const EngineConfig& c) {
+  int entries = 0;
+  walk_rows(c, [&](int length) { entries += length; });
+  return entries;
 }
 
 uint32_t step_cycles(const EngineConfig& c) {
-  return step_cycles(std::min<int>(c.n_neurons, kMaxNeurons), std::min<int>(c.n_muscles, kMaxMuscles),
-                     entries_visited(c));
+  uint32_t cycles = kStepOverheadCycles;
+  walk_rows(c, [&](int length) { cycles += static_cast<uint32_t>((length + 1) / 2 + 1); });
+  return cycles;
+}
+
+uint32_t step_cycles_at_most(int neurons, int muscles, int entries) {
+  const int rows = neurons + muscles;
+  return static_cast<uint32_t>((entries + rows) / 2 + rows) + kStepOverheadCycles;
 }
 
 std::string format_name(const Formats& f) {

@@ -3,17 +3,23 @@
 // muscle drivers, configured and stepped through a word-wide host port.
 //
 // One step visits every target in order, neurons first, then muscles. It
-// streams the connection entries through a 4-stage pipeline (entry ->
-// presynaptic V -> activation table -> multiply -> accumulate), one entry
-// per cycle, with one marker cycle after each target's row; the marker hands
-// the row's sums to a finish pipeline of its own (four multipliers for a
-// neuron, one for a muscle), so finishing one target overlaps streaming the
-// next and a target costs its entries plus one cycle. Neurons read the old
-// bank of V and write the new one, so the result does not depend on the
-// update order; muscles read the new bank, so they wait for the last neuron's
-// write. The arithmetic is specified in docs/neural-engine.md and is
-// bit-exact with hls/lw_engine.cpp. Cycles per step:
-//   entries visited + neurons + muscles + 20.
+// streams the connection entries in two lanes through a 5-stage pipeline
+// (entries -> presynaptic V -> activation table -> multiply -> pair sum ->
+// accumulate), two entries per cycle, with one marker cycle after each
+// target's row; the marker hands the row's sums to a finish pipeline of its
+// own (four multipliers for a neuron, one for a muscle), so finishing one
+// target overlaps streaming the next and a target costs half its entries
+// (rounded up) plus one cycle. The entry list is split into an even and an
+// odd bank (two SPRAMs each), so any two consecutive entries are read in one
+// cycle; each lane has its own copy of the V bank, the type bits and the
+// activation table. The row sums are exact (wide enough for a full entry
+// memory) and saturate once, when the row is complete, so the lanes' order
+// does not matter. Neurons read the old bank of V and write the new one, so
+// the result does not depend on the update order; muscles read the new bank,
+// so they wait for the last neuron's write. The arithmetic is specified in
+// docs/neural-engine.md and is bit-exact with hls/lw_engine.cpp. Cycles per
+// step:
+//   sum over rows of ceil(entries / 2) + neurons + muscles + 22.
 //
 // VFrac and KFrac are the fraction bits of V (Q7.VFrac, mV) and K
 // (Q1.KFrac); every other width follows from them. The defaults (V Q7.8,
@@ -58,6 +64,11 @@ module lw_engine #(
   // the bits above the target width all equal its sign bit, which maps onto
   // LUTs instead of magnitude comparators' carry chains.
   localparam int XW = ProdW + 2;
+  // The row accumulators are exact: a pair of products is ProdW + 1 bits, and
+  // a row holds at most LwMaxEntries / 2 pairs. The gap-weight sum is a sum
+  // of K words, kept at least as wide as S so that it saturates to S.
+  localparam int AW = ProdW + EAddrW + 1;
+  localparam int GW = (KW + EAddrW + 1 > SW) ? KW + EAddrW + 1 : SW;
   localparam logic signed [XW-1:0] Half = XW'(1) <<< (KF - 1);
   localparam logic signed [KW-1:0] KOne = KW'(1 << KF);
 
@@ -99,6 +110,20 @@ module lw_engine #(
   function automatic logic signed [PW-1:0] sat_p(input logic signed [XW-1:0] x);
     if (&x[XW-1:PW-1] || ~|x[XW-1:PW-1]) sat_p = x[PW-1:0];
     else sat_p = {x[XW-1], {(PW - 1){!x[XW-1]}}};
+  endfunction
+  // A complete row sum saturated to S or P (the accumulators are wider than
+  // XW, so these take them directly).
+  function automatic logic signed [SW-1:0] sat_s_acc(input logic signed [AW-1:0] x);
+    if (&x[AW-1:SW-1] || ~|x[AW-1:SW-1]) sat_s_acc = x[SW-1:0];
+    else sat_s_acc = {x[AW-1], {(SW - 1){!x[AW-1]}}};
+  endfunction
+  function automatic logic signed [SW-1:0] sat_s_g(input logic signed [GW-1:0] x);
+    if (&x[GW-1:SW-1] || ~|x[GW-1:SW-1]) sat_s_g = x[SW-1:0];
+    else sat_s_g = {x[GW-1], {(SW - 1){!x[GW-1]}}};
+  endfunction
+  function automatic logic signed [PW-1:0] sat_p_acc(input logic signed [AW-1:0] x);
+    if (&x[AW-1:PW-1] || ~|x[AW-1:PW-1]) sat_p_acc = x[PW-1:0];
+    else sat_p_acc = {x[AW-1], {(PW - 1){!x[AW-1]}}};
   endfunction
   // Round to nearest (ties up) and drop KF fraction bits.
   function automatic logic signed [XW-1:0] rnd(input logic signed [XW-1:0] x);
@@ -185,14 +210,14 @@ module lw_engine #(
   end
 
   // ---- engine datapath registers ----
-  // The gap after the last neuron marker: its new V is written 11 cycles
-  // after it issues (4 stream stages, 7 finish stages), and the first muscle
-  // entry reads V one cycle after it issues, so the muscles start issuing 11
-  // cycles after the last neuron marker: 9 gap cycles and one StPre1.
-  localparam int GapCycles = 9;
-  // The last muscle marker's theta is written 8 cycles after it issues (4
-  // stream stages, 4 finish stages); StFinish is the eighth.
-  localparam int TailCycles = 7;
+  // The gap after the last neuron marker: its new V is written 12 cycles
+  // after it issues (5 stream stages, 7 finish stages), and the first muscle
+  // entries read V one cycle after they issue, so the muscles start issuing
+  // 12 cycles after the last neuron marker: 10 gap cycles and one StPre1.
+  localparam int GapCycles = 10;
+  // The last muscle marker's theta is written 9 cycles after it issues (5
+  // stream stages, 4 finish stages); StFinish is the ninth.
+  localparam int TailCycles = 8;
 
   logic muscle_q, muscle_d;
   logic [9:0] idx_q, idx_d;
@@ -207,19 +232,24 @@ module lw_engine #(
   logic [VW-1:0] eleak_rdata, iext_rdata, von_rdata, voff_rdata;
   logic [EEndW-1:0] rowend_rdata, mrowend_rdata;
   logic type_rdata;
-  logic [31:0] entry_rdata;
+  logic [31:0] even_rdata, odd_rdata;  // the entry banks
 
-  // Each cycle of StStream issues either the entry at ptr or, once ptr has
-  // reached the row's end, one marker for the row (idx). The marker travels
-  // down the stream pipeline behind the row's last entry: at stage 1 it
-  // reads the target's own V and type through the stream's V port (free,
-  // since the marker is not an entry), and at stage 4, when the row's sums
-  // are complete, it hands them to the finish pipeline and clears them for
-  // the next row, whose entries are already in the pipeline behind it. So a
-  // row costs its entries plus one cycle, whatever the finish takes.
-  logic in_stream, issue, marker, last_row;
+  // Each cycle of StStream issues either the entries at ptr and ptr + 1
+  // (lane a and lane b; lane b only if ptr + 1 is still in the row) or, once
+  // ptr has reached the row's end, one marker for the row (idx). The marker
+  // travels down the stream pipeline behind the row's last entries: at
+  // stage 1 it reads the target's own V and type through lane a's V port
+  // (free, since the marker is not an entry), and at stage 5, when the
+  // row's sums are complete, it hands them to the finish pipeline and clears
+  // them for the next row, whose entries are already in the pipeline behind
+  // it. So a row costs half its entries (rounded up) plus one cycle,
+  // whatever the finish takes.
+  logic in_stream, issue, issue_b, marker, last_row;
+  logic [EEndW-1:0] ptr_p1;
+  assign ptr_p1 = ptr_q + 1'b1;
   assign in_stream = (state_q == StStream);
   assign issue = in_stream && (ptr_q < end_q);
+  assign issue_b = issue && (ptr_p1 < end_q);
   assign marker = in_stream && !(ptr_q < end_q);
   assign last_row = (idx_q + 10'd1) == (muscle_q ? 10'(m_eff) : n_eff);
 
@@ -237,33 +267,62 @@ module lw_engine #(
   logic [EEndW-1:0] next_end;
   assign next_end = clamp_end(muscle_q ? mrowend_rdata : rowend_rdata);
 
-  // stream pipeline: v* entry valid, mk* marker valid, m*_idx the marker's
-  // target index
-  logic v1_q, v2_q, v3_q, v4_q;
-  logic mk1_q, mk2_q, mk3_q, mk4_q;
-  logic [NIdxW-1:0] m1_idx_q, m2_idx_q, m3_idx_q, m4_idx_q;
-  logic [1:0] p2_kind_q, p3_kind_q, p4_kind_q;
-  logic signed [KW-1:0] p2_w_q, p3_w_q, p4_w_q;
-  logic signed [VW-1:0] p3_v_q, p4_v_q;
-  logic p3_on_q, p3_type_q, p4_on_q, p4_type_q;
-  logic [NIdxW-1:0] s1_pre;
-  logic [1:0] s1_kind;
-  assign s1_pre = entry_rdata[KW +: NIdxW];
-  assign s1_kind = muscle_q ? 2'(LwKindExc) : entry_rdata[31:30];
+  // stream pipeline: v* lane a's entry valid, b* lane b's (never without
+  // lane a), mk* marker valid, m*_idx the marker's target index; the
+  // lane-a-only fields (p*_v, p*_on, p*_type past stage 3) carry the
+  // marker's own V and type to the finish.
+  logic v1_q, v2_q, v3_q, v4_q, v5_q;
+  logic b1_q, b2_q, b3_q, b4_q;
+  logic mk1_q, mk2_q, mk3_q, mk4_q, mk5_q;
+  logic sel1_q;  // the pair began at an odd entry: lane a is the odd bank
+  logic [NIdxW-1:0] m1_idx_q, m2_idx_q, m3_idx_q, m4_idx_q, m5_idx_q;
+  logic [1:0] p2_kind_q, p3_kind_q, p4_kind_q, p2b_kind_q, p3b_kind_q, p4b_kind_q;
+  logic signed [KW-1:0] p2_w_q, p3_w_q, p4_w_q, p2b_w_q, p3b_w_q, p4b_w_q;
+  logic signed [VW-1:0] p3_v_q, p4_v_q, p5_v_q, p3b_v_q;
+  logic p3_on_q, p3_type_q, p4_on_q, p4_type_q, p5_on_q, p5_type_q, p3b_on_q, p3b_type_q;
+  // The bits between the index and the kind are unused at narrow K.
+  /* verilator lint_off UNUSEDSIGNAL */
+  logic [31:0] s1_entry, s1b_entry;
+  /* verilator lint_on UNUSEDSIGNAL */
+  logic [NIdxW-1:0] s1_pre, s1b_pre;
+  logic [1:0] s1_kind, s1b_kind;
+  assign s1_entry = sel1_q ? odd_rdata : even_rdata;
+  assign s1b_entry = sel1_q ? even_rdata : odd_rdata;
+  assign s1_pre = s1_entry[KW +: NIdxW];
+  assign s1b_pre = s1b_entry[KW +: NIdxW];
+  assign s1_kind = muscle_q ? 2'(LwKindExc) : s1_entry[31:30];
+  assign s1b_kind = muscle_q ? 2'(LwKindExc) : s1b_entry[31:30];
 
-  // accumulators
-  logic signed [SW-1:0] acc_exc_q, acc_inh_q, acc_g_q;
-  logic signed [PW-1:0] acc_gv_q;
+  // Exact row accumulators (stage 5), fed by the pair sums of stage 4.
+  logic signed [AW-1:0] acc_exc_q, acc_inh_q, acc_gv_q;
+  logic signed [GW-1:0] acc_g_q;
+  logic signed [ProdW:0] pair_exc_q, pair_inh_q, pair_gv_q;
+  logic signed [KW:0] pair_g_q;
 
-  // the stream's multiplier (stage 3)
-  logic signed [KW-1:0] s3_out;
-  logic signed [MW-1:0] mul_b;
-  logic signed [ProdW-1:0] prod_q;
+  // the stream's multipliers (stage 3), one per lane
+  logic [VW:0] vb_rdata;
+  logic [KW-1:0] sigb_rdata;
+  logic typeb_rdata;
+  logic signed [KW-1:0] s3_out, s3b_out;
+  logic signed [MW-1:0] mul_b, mulb_b;
+  logic signed [ProdW-1:0] prod_q, prodb_q;
   always_comb begin
     if (p3_type_q) s3_out = p3_on_q ? KOne : '0;
     else s3_out = sig_rdata;
     mul_b = (p3_kind_q == 2'(LwKindGap)) ? mop_v(p3_v_q) : mop_k(s3_out);
+    if (p3b_type_q) s3b_out = p3b_on_q ? KOne : '0;
+    else s3b_out = sigb_rdata;
+    mulb_b = (p3b_kind_q == 2'(LwKindGap)) ? mop_v(p3b_v_q) : mop_k(s3b_out);
   end
+  // A lane's product where its entry is of the given kind, else 0.
+  function automatic logic signed [ProdW:0] lane_prod(input logic valid, input logic [1:0] kind,
+                                                      input logic [1:0] want, input logic signed [ProdW-1:0] p);
+    lane_prod = (valid && kind == want) ? {p[ProdW-1], p} : '0;
+  endfunction
+  function automatic logic signed [KW:0] lane_w(input logic valid, input logic [1:0] kind,
+                                                input logic signed [KW-1:0] w);
+    lane_w = (valid && kind == 2'(LwKindGap)) ? {w[KW-1], w} : '0;
+  endfunction
 
   // The neuron finish pipeline, one stage per cycle and one neuron per
   // cycle if need be: the four products on four multipliers of their own
@@ -347,7 +406,8 @@ module lw_engine #(
         else run_state_d = StGap;
       end
       StStream: begin
-        if (issue) run_ptr_d = ptr_q + 1'b1;
+        if (issue_b) run_ptr_d = ptr_q + EEndW'(2);
+      else if (issue) run_ptr_d = ptr_p1;
         else begin
           end_d = next_end;
           run_idx_d = idx_q + 1'b1;
@@ -385,10 +445,16 @@ module lw_engine #(
       v2_q <= 1'b0;
       v3_q <= 1'b0;
       v4_q <= 1'b0;
+      v5_q <= 1'b0;
+      b1_q <= 1'b0;
+      b2_q <= 1'b0;
+      b3_q <= 1'b0;
+      b4_q <= 1'b0;
       mk1_q <= 1'b0;
       mk2_q <= 1'b0;
       mk3_q <= 1'b0;
       mk4_q <= 1'b0;
+      mk5_q <= 1'b0;
       f1_v_q <= 1'b0;
       f2_v_q <= 1'b0;
       f3_v_q <= 1'b0;
@@ -423,20 +489,26 @@ module lw_engine #(
       v2_q <= v1_q;
       v3_q <= v2_q;
       v4_q <= v3_q;
+      v5_q <= v4_q;
+      b1_q <= issue_b;
+      b2_q <= b1_q;
+      b3_q <= b2_q;
+      b4_q <= b3_q;
       mk1_q <= marker;
       mk2_q <= mk1_q;
       mk3_q <= mk2_q;
       mk4_q <= mk3_q;
-      // muscle_q is still 0 when the last neuron marker reaches stage 4: the
+      mk5_q <= mk4_q;
+      // muscle_q is still 0 when the last neuron marker reaches stage 5: the
       // gap outlasts the stream pipeline.
-      f1_v_q <= mk4_q && !muscle_q;
+      f1_v_q <= mk5_q && !muscle_q;
       f2_v_q <= f1_v_q;
       f3_v_q <= f2_v_q;
       f4_v_q <= f3_v_q;
       f5_v_q <= f4_v_q;
       f6_v_q <= f5_v_q;
       f7_v_q <= f6_v_q;
-      g1_v_q <= mk4_q && muscle_q;
+      g1_v_q <= mk5_q && muscle_q;
       g2_v_q <= g1_v_q;
       g3_v_q <= g2_v_q;
       g4_v_q <= g3_v_q;
@@ -477,60 +549,76 @@ module lw_engine #(
   // cycle-based simulator evaluates their 34-bit chains once per target
   // rather than on every clock.
   always_ff @(posedge clk_i) begin
-    // stage 1 -> 2
+    // stage 1 -> 2 (the entries' fields; the marker's index)
+    sel1_q <= ptr_q[0];
     p2_kind_q <= s1_kind;
-    p2_w_q <= entry_rdata[KW-1:0];
+    p2_w_q <= s1_entry[KW-1:0];
+    p2b_kind_q <= s1b_kind;
+    p2b_w_q <= s1b_entry[KW-1:0];
     m2_idx_q <= m1_idx_q;
     if (marker) m1_idx_q <= idx_q[NIdxW-1:0];
-    // stage 2 -> 3
+    // stage 2 -> 3 (presynaptic V and type)
     p3_kind_q <= p2_kind_q;
     p3_w_q <= p2_w_q;
     p3_v_q <= v_rdata[VW-1:0];
     p3_on_q <= v_rdata[VW];
     p3_type_q <= type_rdata;
+    p3b_kind_q <= p2b_kind_q;
+    p3b_w_q <= p2b_w_q;
+    p3b_v_q <= vb_rdata[VW-1:0];
+    p3b_on_q <= vb_rdata[VW];
+    p3b_type_q <= typeb_rdata;
     m3_idx_q <= m2_idx_q;
-    // stage 3 -> 4 through the multiplier
+    // stage 3 -> 4 through the multipliers
     prod_q <= p3_w_q * mul_b;
+    prodb_q <= p3b_w_q * mulb_b;
     p4_kind_q <= p3_kind_q;
     p4_w_q <= p3_w_q;
     p4_v_q <= p3_v_q;
     p4_on_q <= p3_on_q;
     p4_type_q <= p3_type_q;
+    p4b_kind_q <= p3b_kind_q;
+    p4b_w_q <= p3b_w_q;
     m4_idx_q <= m3_idx_q;
+    // stage 4 -> 5: the two lanes' products summed per kind (kind 3 is
+    // reserved and adds nothing)
+    pair_exc_q <= lane_prod(v4_q, p4_kind_q, 2'(LwKindExc), prod_q) + lane_prod(b4_q, p4b_kind_q, 2'(LwKindExc), prodb_q);
+    pair_inh_q <= lane_prod(v4_q, p4_kind_q, 2'(LwKindInh), prod_q) + lane_prod(b4_q, p4b_kind_q, 2'(LwKindInh), prodb_q);
+    pair_gv_q <= lane_prod(v4_q, p4_kind_q, 2'(LwKindGap), prod_q) + lane_prod(b4_q, p4b_kind_q, 2'(LwKindGap), prodb_q);
+    pair_g_q <= lane_w(v4_q, p4_kind_q, p4_w_q) + lane_w(b4_q, p4b_kind_q, p4b_w_q);
+    p5_v_q <= p4_v_q;
+    p5_on_q <= p4_on_q;
+    p5_type_q <= p4_type_q;
+    m5_idx_q <= m4_idx_q;
 
-    if (state_q == StPre1 || mk4_q) begin
+    if (state_q == StPre1 || mk5_q) begin
       acc_exc_q <= '0;
       acc_inh_q <= '0;
       acc_g_q <= '0;
       acc_gv_q <= '0;
-    end else if (v4_q) begin
-      unique case (p4_kind_q)
-        2'(LwKindExc): acc_exc_q <= sat_s(ext_s(acc_exc_q) + ext_prod(prod_q));
-        2'(LwKindInh): acc_inh_q <= sat_s(ext_s(acc_inh_q) + ext_prod(prod_q));
-        2'(LwKindGap): begin
-          acc_g_q <= sat_s(ext_s(acc_g_q) + ext_k(p4_w_q));
-          acc_gv_q <= sat_p(ext_p(acc_gv_q) + ext_prod(prod_q));
-        end
-        default: ;
-      endcase
+    end else if (v5_q) begin
+      acc_exc_q <= acc_exc_q + AW'(pair_exc_q);
+      acc_inh_q <= acc_inh_q + AW'(pair_inh_q);
+      acc_gv_q <= acc_gv_q + AW'(pair_gv_q);
+      acc_g_q <= acc_g_q + GW'(pair_g_q);
     end
 
     // neuron finish, stage 1: the row's sums (complete now: the marker is at
-    // stage 4) and the target's own state (read by the marker at stage 1,
-    // and its parameters at stage 3)
-    if (mk4_q && !muscle_q) begin
-      f1_idx_q <= m4_idx_q;
-      f1_vv_q <= p4_v_q;
-      f1_on_q <= p4_on_q;
-      f1_type_q <= p4_type_q;
-      f1_sexc_q <= sat_k(rnd(ext_s(acc_exc_q)));
-      f1_sinh_q <= sat_k(rnd(ext_s(acc_inh_q)));
-      f1_g_q <= sat_k(ext_s(acc_g_q));
-      f1_gv_q <= acc_gv_q;
+    // stage 5), each saturated once, and the target's own state (read by the
+    // marker at stage 1, and its parameters at stage 4)
+    if (mk5_q && !muscle_q) begin
+      f1_idx_q <= m5_idx_q;
+      f1_vv_q <= p5_v_q;
+      f1_on_q <= p5_on_q;
+      f1_type_q <= p5_type_q;
+      f1_sexc_q <= sat_k(rnd(ext_s(sat_s_acc(acc_exc_q))));
+      f1_sinh_q <= sat_k(rnd(ext_s(sat_s_acc(acc_inh_q))));
+      f1_g_q <= sat_k(ext_s(sat_s_g(acc_g_q)));
+      f1_gv_q <= sat_p_acc(acc_gv_q);
       f1_kleak_q <= kleak_rdata;
-      f1_dleak_q <= sat_v(ext_v(eleak_rdata) - ext_v(p4_v_q) + ext_v(iext_rdata));
-      f1_dexc_q <= sat_v(ext_v(e_exc_q) - ext_v(p4_v_q));
-      f1_dinh_q <= sat_v(ext_v(e_inh_q) - ext_v(p4_v_q));
+      f1_dleak_q <= sat_v(ext_v(eleak_rdata) - ext_v(p5_v_q) + ext_v(iext_rdata));
+      f1_dexc_q <= sat_v(ext_v(e_exc_q) - ext_v(p5_v_q));
+      f1_dinh_q <= sat_v(ext_v(e_inh_q) - ext_v(p5_v_q));
     end
     // stage 2: the four products
     if (f1_v_q) begin
@@ -591,9 +679,9 @@ module lw_engine #(
 
     // muscle finish: drive, difference, product, new theta (then the clamp
     // and the write at stage 5)
-    if (mk4_q && muscle_q) begin
-      g1_idx_q <= m4_idx_q[MIdxW-1:0];
-      g1_drive_q <= sat_k(rnd(ext_s(acc_exc_q)));
+    if (mk5_q && muscle_q) begin
+      g1_idx_q <= m5_idx_q[MIdxW-1:0];
+      g1_drive_q <= sat_k(rnd(ext_s(sat_s_acc(acc_exc_q))));
       g1_theta_q <= theta_rdata;
     end
     if (g1_v_q) begin
@@ -614,10 +702,10 @@ module lw_engine #(
 
   // ---- memories ----
   // The finish reads each target's parameters by the marker's index: leak,
-  // rest and input at stream stage 3, the thresholds at finish stage 5
+  // rest and input at stream stage 4, the thresholds at finish stage 5
   // (each answers a cycle later).
   logic [NIdxW-1:0] fin_raddr, thr_raddr;
-  assign fin_raddr = idle ? off[NIdxW-1:0] : m3_idx_q;
+  assign fin_raddr = idle ? off[NIdxW-1:0] : m4_idx_q;
   assign thr_raddr = idle ? off[NIdxW-1:0] : f5_idx_q;
 
   logic v_we;
@@ -632,10 +720,19 @@ module lw_engine #(
   lw_ram_1r1w #(.Width(VW + 1), .Depth(2 * LwMaxNeurons)) u_v (
     .clk_i, .we_i(v_we), .waddr_i(v_waddr), .wdata_i(v_wdata), .raddr_i(v_raddr), .rdata_o(v_rdata)
   );
+  // Lane b's copies of V, type and the activation table: the same writes,
+  // their own read port.
+  lw_ram_1r1w #(.Width(VW + 1), .Depth(2 * LwMaxNeurons)) u_v_b (
+    .clk_i, .we_i(v_we), .waddr_i(v_waddr), .wdata_i(v_wdata), .raddr_i({rbank, s1b_pre}), .rdata_o(vb_rdata)
+  );
 
   lw_ram_1r1w #(.Width(1), .Depth(LwMaxNeurons)) u_type (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionType))), .waddr_i(off[NIdxW-1:0]), .wdata_i(host_wdata_i[0]),
     .raddr_i(idle ? off[NIdxW-1:0] : (mk1_q ? m1_idx_q : s1_pre)), .rdata_o(type_rdata)
+  );
+  lw_ram_1r1w #(.Width(1), .Depth(LwMaxNeurons)) u_type_b (
+    .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionType))), .waddr_i(off[NIdxW-1:0]), .wdata_i(host_wdata_i[0]),
+    .raddr_i(s1b_pre), .rdata_o(typeb_rdata)
   );
   lw_ram_1r1w #(.Width(VW), .Depth(LwMaxNeurons)) u_iext (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionIExt))), .waddr_i(off[NIdxW-1:0]),
@@ -666,12 +763,16 @@ module lw_engine #(
     .wdata_i(host_wdata_i[KW-1:0]), .raddr_i(idle ? off[LwSigBits-1:0] : sig_index(v_rdata[VW-1:0])),
     .rdata_o(sig_rdata)
   );
+  lw_ram_1r1w #(.Width(KW), .Depth(1 << LwSigBits)) u_sigmoid_b (
+    .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionSigmoid))), .waddr_i(off[LwSigBits-1:0]),
+    .wdata_i(host_wdata_i[KW-1:0]), .raddr_i(sig_index(vb_rdata[VW-1:0])), .rdata_o(sigb_rdata)
+  );
 
   logic th_we;
   assign th_we = idle ? (mem_wr && hit(region, 4'(LwRegionTheta))) : g4_v_q;
   lw_ram_1r1w #(.Width(KW), .Depth(LwMaxMuscles)) u_theta (
     .clk_i, .we_i(th_we), .waddr_i(idle ? off[MIdxW-1:0] : g4_idx_q),
-    .wdata_i(idle ? host_wdata_i[KW-1:0] : theta_next), .raddr_i(idle ? off[MIdxW-1:0] : m3_idx_q[MIdxW-1:0]),
+    .wdata_i(idle ? host_wdata_i[KW-1:0] : theta_next), .raddr_i(idle ? off[MIdxW-1:0] : m4_idx_q[MIdxW-1:0]),
     .rdata_o(theta_rdata)
   );
   lw_ram_1r1w #(.Width(EEndW), .Depth(LwMaxMuscles)) u_mrowend (
@@ -679,13 +780,22 @@ module lw_engine #(
     .wdata_i(host_wdata_i[EEndW-1:0]), .raddr_i(idle ? off[MIdxW-1:0] : re_addr[MIdxW-1:0]), .rdata_o(mrowend_rdata)
   );
 
-  lw_spram #(.Width(32), .Depth(LwMaxEntries)) u_entry (
-    .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionEntry))), .addr_i(idle ? off[EAddrW-1:0] : ptr_q[EAddrW-1:0]),
-    .wdata_i(host_wdata_i), .rdata_o(entry_rdata)
+  // The entry list in two banks: entry k is word k / 2 of bank k % 2. A pair
+  // from ptr reads the odd bank at ptr / 2 and the even bank at (ptr + 1) / 2,
+  // whichever of them comes first.
+  logic entry_wr;
+  assign entry_wr = mem_wr && hit(region, 4'(LwRegionEntry));
+  lw_spram #(.Width(32), .Depth(LwMaxEntries / 2)) u_entry_even (
+    .clk_i, .we_i(entry_wr && !off[0]), .addr_i(idle ? off[EAddrW-1:1] : ptr_p1[EAddrW-1:1]),
+    .wdata_i(host_wdata_i), .rdata_o(even_rdata)
+  );
+  lw_spram #(.Width(32), .Depth(LwMaxEntries / 2)) u_entry_odd (
+    .clk_i, .we_i(entry_wr && off[0]), .addr_i(idle ? off[EAddrW-1:1] : ptr_q[EAddrW-1:1]),
+    .wdata_i(host_wdata_i), .rdata_o(odd_rdata)
   );
 
   // ---- host reads: answered the next cycle ----
-  logic rvalid_q, rd_ok_q;
+  logic rvalid_q, rd_ok_q, rd_odd_q;
   logic [3:0] rd_region_q;
   logic [31:0] reg_rdata_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -693,10 +803,12 @@ module lw_engine #(
       rvalid_q <= 1'b0;
       rd_ok_q <= 1'b0;
       rd_region_q <= '0;
+      rd_odd_q <= 1'b0;
     end else begin
       rvalid_q <= host_rd;
       rd_ok_q <= host_rd && !bad_access;
       rd_region_q <= region;
+      rd_odd_q <= off[0];
     end
   end
   always_ff @(posedge clk_i) begin
@@ -732,7 +844,7 @@ module lw_engine #(
         4'(LwRegionVOn):     host_rdata_o = 32'(von_rdata);
         4'(LwRegionVOff):    host_rdata_o = 32'(voff_rdata);
         4'(LwRegionSigmoid): host_rdata_o = 32'(sig_rdata);
-        4'(LwRegionEntry):   host_rdata_o = entry_rdata;
+        4'(LwRegionEntry):   host_rdata_o = rd_odd_q ? odd_rdata : even_rdata;
         4'(LwRegionTheta):   host_rdata_o = 32'(theta_rdata);
         4'(LwRegionMRowEnd): host_rdata_o = 32'(mrowend_rdata);
         default:             host_rdata_o = '0;

@@ -35,17 +35,17 @@ if(NOT YOSYS_BIN)
 endif()
 
 # Smoke check: the core alone through synth_ice40 (about 15 s). It must use
-# both SPRAM blocks for the connection list (otherwise it would fall back
-# to EBR and not fit), DSPs for the multipliers (six at the default widths:
-# the stream's, four in the neuron finish, one in the muscle finish), and fit
-# the device counts.
+# all four SPRAM blocks for the connection list's two banks (otherwise it
+# would fall back to EBR and not fit), DSPs for the multipliers (seven at the
+# default widths: one per stream lane, four in the neuron finish, one in the
+# muscle finish), and fit the device counts.
 string(JOIN " " core_list ${LOCKWORM_RTL_CORE_SOURCES})
 string(JOIN " " top_list ${fpga_sources})
 set(smoke_script
     "read_verilog -sv -I${fpga_rtl_dir} ${core_list}"
     "synth_ice40 -top lw_engine -dsp -spram"
     "tee -o ${CMAKE_CURRENT_BINARY_DIR}/core-stat.txt stat"
-    "select -assert-count 2 t:SB_SPRAM256KA"
+    "select -assert-count 4 t:SB_SPRAM256KA"
     "select -assert-min 1 t:SB_MAC16"
     "select -assert-max 8 t:SB_MAC16"
     "select -assert-max 30 t:SB_RAM40_4K"

@@ -36,7 +36,7 @@ INPUT_WORDS = 20
 
 
 def step_cycles(tool, neurons, muscles, entries):
-    """hls::step_cycles (hls/lw_host_port.cpp) through the lw_fpga_step_cycles tool."""
+    """hls::step_cycles_at_most (hls/lw_host_port.cpp) through the lw_fpga_step_cycles tool."""
     out = subprocess.run([tool, str(neurons), str(muscles), str(entries)], check=True,
                          capture_output=True, text=True).stdout
     return int(out.strip())
@@ -200,7 +200,7 @@ def cmd_report(args):
             "neurons": args.neurons,
             "muscles": args.muscles,
             "entries": args.entries,
-            "cycles": cycles,
+            "cycles_at_most": cycles,
             "us_at_fmax": round(cycles / fmax, 1),
             "us_at_system_clock": round(cycles / args.clock_mhz, 1),
             "us_at_target": round(cycles / args.target_mhz, 1),
@@ -215,7 +215,7 @@ def cmd_report(args):
           f"EBR {r['EBR']['used']}/{r['EBR']['available']}, SPRAM {r['SPRAM']['used']}/{r['SPRAM']['available']}, "
           f"DSP {r['DSP']['used']}/{r['DSP']['available']}")
     print(f"[fpga] fmax {fmax:.2f} MHz (target {args.target_mhz} MHz, clock {args.clock_mhz} MHz); "
-          f"full-connectome step {cycles} cycles = {cycles / fmax:.0f} us at fmax")
+          f"full-connectome step at most {cycles} cycles = {cycles / fmax:.0f} us at fmax")
     print(f"[fpga] report: {args.out}")
     if fmax < args.clock_mhz:
         sys.exit(f"report.py: fmax {fmax:.2f} MHz is below the {args.clock_mhz} MHz system clock: "

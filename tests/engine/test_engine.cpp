@@ -210,7 +210,7 @@ TEST(EngineHostPort, IdentityCapacitiesAndAccessErrors) {
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegNNeurons)), 0x3FFu);
     port->write(address(hls::kRegionReg, hls::kRegNNeurons), 0);
     // An empty engine still steps, in the formula's constant cycles.
-    EXPECT_EQ(port->step(), hls::step_cycles(0, 0, 0));
+    EXPECT_EQ(port->step(), hls::kStepOverheadCycles);
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusDone);
     EXPECT_EQ(port->read(address(hls::kRegionReg, hls::kRegSteps)), 1u);
   }
@@ -289,7 +289,7 @@ TEST(EngineHostPort, HangFaultIsReportedNotWaitedFor) {
   engine::RtlHostPort rtl(options);
   hls::HlsHostPort golden;
   for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
-    EXPECT_EQ(port->step(), hls::step_cycles(0, 0, 0));
+    EXPECT_EQ(port->step(), hls::kStepOverheadCycles);
     port->arm_hang_fault();
     try {
       port->step();

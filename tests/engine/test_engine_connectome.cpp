@@ -44,8 +44,11 @@ TEST(EngineConnectome, RtlMatchesHlsForTenThousandSteps) {
   hls::load(golden, *img.config, *img.state);
   hls::load(rtl, *img.config, *img.state);
   const uint32_t formula = hls::step_cycles(*img.config);
-  // 2194 chemical + 2 x 514 gap (517 pairs less 3 self-pairs) + 552 neuromuscular entries.
-  EXPECT_EQ(formula, 3774u + 282 + 95 + 20);
+  // 2194 chemical + 2 x 514 gap (517 pairs less 3 self-pairs) + 552 neuromuscular entries,
+  // two per cycle: between every row even and every row odd.
+  EXPECT_EQ(hls::entries_visited(*img.config), 3774);
+  EXPECT_GE(formula, 3774u / 2 + 282 + 95 + hls::kStepOverheadCycles);
+  EXPECT_LE(formula, hls::step_cycles_at_most(282, 95, 3774));
 
   std::vector<int> inputs;
   for (const char* name : {"ALML", "ALMR", "AVM", "PLML", "PLMR", "PVM", "AVBL", "AVBR", "AVAL", "AVAR", "ASHL", "ASHR"})

@@ -212,7 +212,7 @@ INSTANTIATE_TEST_SUITE_P(
 // two must agree again.
 TEST(SpiLink, AccessesWhileBusyAreRefusedAndFlagged) {
   const int neurons = 6;
-  Image im = random_image(5, neurons, 3, 4, /*last_row_end=*/3000);
+  Image im = random_image(5, neurons, 3, 4, /*last_row_end=*/6000);  // two entries a cycle: ~3000 cycles
   const Writes writes = hls::configuration_writes(*im.config, *im.state);
   hls::HlsHostPort model;
   for (const auto& [a, d] : writes) model.write(a, d);

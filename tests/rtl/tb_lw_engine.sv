@@ -17,8 +17,9 @@
 `timescale 1ns / 1ps
 module tb_lw_engine;
   `include "lw_formats.svh"
-  // The longest step the cycle formula allows at full capacity.
-  localparam int Budget = LwMaxEntries + LwMaxNeurons + LwMaxMuscles + 20;
+  // More than the longest step the cycle formula allows at full capacity
+  // (hls::step_cycles_at_most: half the entries and rows, the rows, 22).
+  localparam int Budget = LwMaxEntries + LwMaxNeurons + LwMaxMuscles + 22;
 
   logic clk = 1'b0;
   logic rst_n = 1'b0;
