@@ -58,13 +58,12 @@ int entries_visited(const EngineConfig& c) {
 
 uint32_t step_cycles(const EngineConfig& c) {
   uint32_t cycles = kStepOverheadCycles;
-  walk_rows(c, [&](int length) { cycles += static_cast<uint32_t>((length + 1) / 2 + 1); });
+  walk_rows(c, [&](int length) { cycles += static_cast<uint32_t>(length / 2 + 1); });
   return cycles;
 }
 
 uint32_t step_cycles_at_most(int neurons, int muscles, int entries) {
-  const int rows = neurons + muscles;
-  return static_cast<uint32_t>((entries + rows) / 2 + rows) + kStepOverheadCycles;
+  return static_cast<uint32_t>(entries / 2 + neurons + muscles) + kStepOverheadCycles;
 }
 
 std::string format_name(const Formats& f) {

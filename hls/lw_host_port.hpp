@@ -51,14 +51,15 @@ struct EngineHangError : std::runtime_error {
 int entries_visited(const EngineConfig& config);
 
 // Busy cycles of one step: the entries of each row in pairs, one pair per
-// cycle (a row of E_n entries takes ceil(E_n / 2) cycles), one cycle per
-// neuron and per muscle (its row-end marker; the finish overlaps the next
-// row), and kStepOverheadCycles for the row-end prefetches and the
-// pipelines' drains (docs/neural-engine.md derives it cycle by cycle).
-inline constexpr uint32_t kStepOverheadCycles = 22;
+// cycle, and one cycle per neuron and per muscle for its row-end marker,
+// which an odd row's last entry shares (a row of E_n entries takes
+// floor(E_n / 2) + 1 cycles; the finish overlaps the next row), and
+// kStepOverheadCycles for the row-end prefetches and the pipelines' drains
+// (docs/neural-engine.md derives it cycle by cycle).
+inline constexpr uint32_t kStepOverheadCycles = 24;
 uint32_t step_cycles(const EngineConfig& config);
 // The most cycles a step of this many neurons, muscles and entries visited
-// can take (every row of odd length): the RTL host's hang budget.
+// can take (every row of even length): the RTL host's hang budget.
 uint32_t step_cycles_at_most(int neurons, int muscles, int entries);
 
 // "V Q7.8 / K Q1.14": the formats as messages name them.

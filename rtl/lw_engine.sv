@@ -3,13 +3,14 @@
 // muscle drivers, configured and stepped through a word-wide host port.
 //
 // One step visits every target in order, neurons first, then muscles. It
-// streams the connection entries in two lanes through a 5-stage pipeline
+// streams the connection entries in two lanes through a 6-stage pipeline
 // (entries -> presynaptic V -> activation table -> multiply -> pair sum ->
-// accumulate), two entries per cycle, with one marker cycle after each
-// target's row; the marker hands the row's sums to a finish pipeline of its
-// own (four multipliers for a neuron, one for a muscle), so finishing one
-// target overlaps streaming the next and a target costs half its entries
-// (rounded up) plus one cycle. The entry list is split into an even and an
+// accumulate -> hand-off), two entries per cycle, and one marker per
+// target's row, issued beside the row's last entry if the row is odd, in a
+// cycle of its own if not; the marker hands the row's sums to a finish
+// pipeline of its own (four multipliers for a neuron, one for a muscle), so
+// finishing one target overlaps streaming the next and a target costs half
+// its entries (rounded down) plus one cycle. The entry list is split into an even and an
 // odd bank (two SPRAMs each), so any two consecutive entries are read in one
 // cycle; each lane has its own copy of the V bank, the type bits and the
 // activation table. The row sums are exact (wide enough for a full entry
@@ -19,7 +20,7 @@
 // so they wait for the last neuron's write. The arithmetic is specified in
 // docs/neural-engine.md and is bit-exact with hls/lw_engine.cpp. Cycles per
 // step:
-//   sum over rows of ceil(entries / 2) + neurons + muscles + 22.
+//   sum over rows of floor(entries / 2) + neurons + muscles + 24.
 //
 // VFrac and KFrac are the fraction bits of V (Q7.VFrac, mV) and K
 // (Q1.KFrac); every other width follows from them. The defaults (V Q7.8,
@@ -210,14 +211,14 @@ module lw_engine #(
   end
 
   // ---- engine datapath registers ----
-  // The gap after the last neuron marker: its new V is written 12 cycles
-  // after it issues (5 stream stages, 7 finish stages), and the first muscle
+  // The gap after the last neuron marker: its new V is written 13 cycles
+  // after it issues (6 stream stages, 7 finish stages), and the first muscle
   // entries read V one cycle after they issue, so the muscles start issuing
-  // 12 cycles after the last neuron marker: 10 gap cycles and one StPre1.
-  localparam int GapCycles = 10;
-  // The last muscle marker's theta is written 9 cycles after it issues (5
-  // stream stages, 4 finish stages); StFinish is the ninth.
-  localparam int TailCycles = 8;
+  // 13 cycles after the last neuron marker: 11 gap cycles and one StPre1.
+  localparam int GapCycles = 11;
+  // The last muscle marker's theta is written 10 cycles after it issues (6
+  // stream stages, 4 finish stages); StFinish is the tenth.
+  localparam int TailCycles = 9;
 
   logic muscle_q, muscle_d;
   logic [9:0] idx_q, idx_d;
@@ -234,23 +235,23 @@ module lw_engine #(
   logic type_rdata;
   logic [31:0] even_rdata, odd_rdata;  // the entry banks
 
-  // Each cycle of StStream issues either the entries at ptr and ptr + 1
-  // (lane a and lane b; lane b only if ptr + 1 is still in the row) or, once
-  // ptr has reached the row's end, one marker for the row (idx). The marker
-  // travels down the stream pipeline behind the row's last entries: at
-  // stage 1 it reads the target's own V and type through lane a's V port
-  // (free, since the marker is not an entry), and at stage 5, when the
-  // row's sums are complete, it hands them to the finish pipeline and clears
-  // them for the next row, whose entries are already in the pipeline behind
-  // it. So a row costs half its entries (rounded up) plus one cycle,
-  // whatever the finish takes.
+  // Each cycle of StStream issues the entries at ptr and ptr + 1 (lane a and
+  // lane b) while both are in the row; otherwise the row's marker (idx),
+  // beside the row's last entry in lane a if one is left, alone if not. The
+  // marker travels down the stream pipeline with or behind the row's last
+  // entries: at stage 1 it reads the target's own V and type through lane
+  // b's V port (free, since lane b carries no entry in a marker's cycle),
+  // and at stage 6, when the row's sums are complete, it hands them to the
+  // finish pipeline and clears them for the next row, whose entries are
+  // already in the pipeline behind it. So a row costs half its entries
+  // (rounded down) plus one cycle, whatever the finish takes.
   logic in_stream, issue, issue_b, marker, last_row;
   logic [EEndW-1:0] ptr_p1;
   assign ptr_p1 = ptr_q + 1'b1;
   assign in_stream = (state_q == StStream);
   assign issue = in_stream && (ptr_q < end_q);
   assign issue_b = issue && (ptr_p1 < end_q);
-  assign marker = in_stream && !(ptr_q < end_q);
+  assign marker = in_stream && !issue_b;
   assign last_row = (idx_q + 10'd1) == (muscle_q ? 10'(m_eff) : n_eff);
 
   // Row-end prefetch: the row-end memories are read at idx + 1 (idx + 2 in
@@ -269,17 +270,17 @@ module lw_engine #(
 
   // stream pipeline: v* lane a's entry valid, b* lane b's (never without
   // lane a), mk* marker valid, m*_idx the marker's target index; the
-  // lane-a-only fields (p*_v, p*_on, p*_type past stage 3) carry the
-  // marker's own V and type to the finish.
+  // marker's own V and type come through lane b at stage 3 and travel on in
+  // pm*_v, pm*_on, pm*_type.
   logic v1_q, v2_q, v3_q, v4_q, v5_q;
   logic b1_q, b2_q, b3_q, b4_q;
-  logic mk1_q, mk2_q, mk3_q, mk4_q, mk5_q;
+  logic mk1_q, mk2_q, mk3_q, mk4_q, mk5_q, mk6_q;
   logic sel1_q;  // the pair began at an odd entry: lane a is the odd bank
-  logic [NIdxW-1:0] m1_idx_q, m2_idx_q, m3_idx_q, m4_idx_q, m5_idx_q;
+  logic [NIdxW-1:0] m1_idx_q, m2_idx_q, m3_idx_q, m4_idx_q, m5_idx_q, m6_idx_q;
   logic [1:0] p2_kind_q, p3_kind_q, p4_kind_q, p2b_kind_q, p3b_kind_q, p4b_kind_q;
   logic signed [KW-1:0] p2_w_q, p3_w_q, p4_w_q, p2b_w_q, p3b_w_q, p4b_w_q;
-  logic signed [VW-1:0] p3_v_q, p4_v_q, p5_v_q, p3b_v_q;
-  logic p3_on_q, p3_type_q, p4_on_q, p4_type_q, p5_on_q, p5_type_q, p3b_on_q, p3b_type_q;
+  logic signed [VW-1:0] p3_v_q, p3b_v_q, pm4_v_q, pm5_v_q, pm6_v_q;
+  logic p3_on_q, p3_type_q, p3b_on_q, p3b_type_q, pm4_on_q, pm4_type_q, pm5_on_q, pm5_type_q, pm6_on_q, pm6_type_q;
   // The bits between the index and the kind are unused at narrow K.
   /* verilator lint_off UNUSEDSIGNAL */
   logic [31:0] s1_entry, s1b_entry;
@@ -293,7 +294,8 @@ module lw_engine #(
   assign s1_kind = muscle_q ? 2'(LwKindExc) : s1_entry[31:30];
   assign s1b_kind = muscle_q ? 2'(LwKindExc) : s1b_entry[31:30];
 
-  // Exact row accumulators (stage 5), fed by the pair sums of stage 4.
+  // Exact row accumulators (stage 5), fed by the pair sums of stage 4, read
+  // by the marker at stage 6.
   logic signed [AW-1:0] acc_exc_q, acc_inh_q, acc_gv_q;
   logic signed [GW-1:0] acc_g_q;
   logic signed [ProdW:0] pair_exc_q, pair_inh_q, pair_gv_q;
@@ -407,8 +409,8 @@ module lw_engine #(
       end
       StStream: begin
         if (issue_b) run_ptr_d = ptr_q + EEndW'(2);
-      else if (issue) run_ptr_d = ptr_p1;
-        else begin
+        else begin  // the marker, with the row's last entry if one is left
+          if (issue) run_ptr_d = ptr_p1;
           end_d = next_end;
           run_idx_d = idx_q + 1'b1;
           if (last_row && muscle_q) run_state_d = StTail;
@@ -455,6 +457,7 @@ module lw_engine #(
       mk3_q <= 1'b0;
       mk4_q <= 1'b0;
       mk5_q <= 1'b0;
+      mk6_q <= 1'b0;
       f1_v_q <= 1'b0;
       f2_v_q <= 1'b0;
       f3_v_q <= 1'b0;
@@ -499,16 +502,17 @@ module lw_engine #(
       mk3_q <= mk2_q;
       mk4_q <= mk3_q;
       mk5_q <= mk4_q;
-      // muscle_q is still 0 when the last neuron marker reaches stage 5: the
+      mk6_q <= mk5_q;
+      // muscle_q is still 0 when the last neuron marker reaches stage 6: the
       // gap outlasts the stream pipeline.
-      f1_v_q <= mk5_q && !muscle_q;
+      f1_v_q <= mk6_q && !muscle_q;
       f2_v_q <= f1_v_q;
       f3_v_q <= f2_v_q;
       f4_v_q <= f3_v_q;
       f5_v_q <= f4_v_q;
       f6_v_q <= f5_v_q;
       f7_v_q <= f6_v_q;
-      g1_v_q <= mk5_q && muscle_q;
+      g1_v_q <= mk6_q && muscle_q;
       g2_v_q <= g1_v_q;
       g3_v_q <= g2_v_q;
       g4_v_q <= g3_v_q;
@@ -574,9 +578,9 @@ module lw_engine #(
     prodb_q <= p3b_w_q * mulb_b;
     p4_kind_q <= p3_kind_q;
     p4_w_q <= p3_w_q;
-    p4_v_q <= p3_v_q;
-    p4_on_q <= p3_on_q;
-    p4_type_q <= p3_type_q;
+    pm4_v_q <= p3b_v_q;
+    pm4_on_q <= p3b_on_q;
+    pm4_type_q <= p3b_type_q;
     p4b_kind_q <= p3b_kind_q;
     p4b_w_q <= p3b_w_q;
     m4_idx_q <= m3_idx_q;
@@ -586,16 +590,22 @@ module lw_engine #(
     pair_inh_q <= lane_prod(v4_q, p4_kind_q, 2'(LwKindInh), prod_q) + lane_prod(b4_q, p4b_kind_q, 2'(LwKindInh), prodb_q);
     pair_gv_q <= lane_prod(v4_q, p4_kind_q, 2'(LwKindGap), prod_q) + lane_prod(b4_q, p4b_kind_q, 2'(LwKindGap), prodb_q);
     pair_g_q <= lane_w(v4_q, p4_kind_q, p4_w_q) + lane_w(b4_q, p4b_kind_q, p4b_w_q);
-    p5_v_q <= p4_v_q;
-    p5_on_q <= p4_on_q;
-    p5_type_q <= p4_type_q;
+    pm5_v_q <= pm4_v_q;
+    pm5_on_q <= pm4_on_q;
+    pm5_type_q <= pm4_type_q;
     m5_idx_q <= m4_idx_q;
+    pm6_v_q <= pm5_v_q;
+    pm6_on_q <= pm5_on_q;
+    pm6_type_q <= pm5_type_q;
+    m6_idx_q <= m5_idx_q;
 
-    if (state_q == StPre1 || mk5_q) begin
-      acc_exc_q <= '0;
-      acc_inh_q <= '0;
-      acc_g_q <= '0;
-      acc_gv_q <= '0;
+    // A marker at stage 6 takes the row's sums; the next row's first pair,
+    // at stage 5 in the same cycle, starts the new sums.
+    if (state_q == StPre1 || mk6_q) begin
+      acc_exc_q <= v5_q ? AW'(pair_exc_q) : '0;
+      acc_inh_q <= v5_q ? AW'(pair_inh_q) : '0;
+      acc_gv_q <= v5_q ? AW'(pair_gv_q) : '0;
+      acc_g_q <= v5_q ? GW'(pair_g_q) : '0;
     end else if (v5_q) begin
       acc_exc_q <= acc_exc_q + AW'(pair_exc_q);
       acc_inh_q <= acc_inh_q + AW'(pair_inh_q);
@@ -604,21 +614,21 @@ module lw_engine #(
     end
 
     // neuron finish, stage 1: the row's sums (complete now: the marker is at
-    // stage 5), each saturated once, and the target's own state (read by the
-    // marker at stage 1, and its parameters at stage 4)
-    if (mk5_q && !muscle_q) begin
-      f1_idx_q <= m5_idx_q;
-      f1_vv_q <= p5_v_q;
-      f1_on_q <= p5_on_q;
-      f1_type_q <= p5_type_q;
+    // stage 6), each saturated once, and the target's own state (read by the
+    // marker at stage 1, and its parameters at stage 5)
+    if (mk6_q && !muscle_q) begin
+      f1_idx_q <= m6_idx_q;
+      f1_vv_q <= pm6_v_q;
+      f1_on_q <= pm6_on_q;
+      f1_type_q <= pm6_type_q;
       f1_sexc_q <= sat_k(rnd(ext_s(sat_s_acc(acc_exc_q))));
       f1_sinh_q <= sat_k(rnd(ext_s(sat_s_acc(acc_inh_q))));
       f1_g_q <= sat_k(ext_s(sat_s_g(acc_g_q)));
       f1_gv_q <= sat_p_acc(acc_gv_q);
       f1_kleak_q <= kleak_rdata;
-      f1_dleak_q <= sat_v(ext_v(eleak_rdata) - ext_v(p5_v_q) + ext_v(iext_rdata));
-      f1_dexc_q <= sat_v(ext_v(e_exc_q) - ext_v(p5_v_q));
-      f1_dinh_q <= sat_v(ext_v(e_inh_q) - ext_v(p5_v_q));
+      f1_dleak_q <= sat_v(ext_v(eleak_rdata) - ext_v(pm6_v_q) + ext_v(iext_rdata));
+      f1_dexc_q <= sat_v(ext_v(e_exc_q) - ext_v(pm6_v_q));
+      f1_dinh_q <= sat_v(ext_v(e_inh_q) - ext_v(pm6_v_q));
     end
     // stage 2: the four products
     if (f1_v_q) begin
@@ -679,8 +689,8 @@ module lw_engine #(
 
     // muscle finish: drive, difference, product, new theta (then the clamp
     // and the write at stage 5)
-    if (mk5_q && muscle_q) begin
-      g1_idx_q <= m5_idx_q[MIdxW-1:0];
+    if (mk6_q && muscle_q) begin
+      g1_idx_q <= m6_idx_q[MIdxW-1:0];
       g1_drive_q <= sat_k(rnd(ext_s(sat_s_acc(acc_exc_q))));
       g1_theta_q <= theta_rdata;
     end
@@ -702,10 +712,10 @@ module lw_engine #(
 
   // ---- memories ----
   // The finish reads each target's parameters by the marker's index: leak,
-  // rest and input at stream stage 4, the thresholds at finish stage 5
+  // rest and input at stream stage 5, the thresholds at finish stage 5
   // (each answers a cycle later).
   logic [NIdxW-1:0] fin_raddr, thr_raddr;
-  assign fin_raddr = idle ? off[NIdxW-1:0] : m4_idx_q;
+  assign fin_raddr = idle ? off[NIdxW-1:0] : m5_idx_q;
   assign thr_raddr = idle ? off[NIdxW-1:0] : f5_idx_q;
 
   logic v_we;
@@ -714,25 +724,26 @@ module lw_engine #(
   assign v_we = idle ? (mem_wr && hit(region, 4'(LwRegionV))) : f7_v_q;
   assign v_waddr = idle ? {bank_q, off[NIdxW-1:0]} : {!bank_q, f7_idx_q};
   assign v_wdata = idle ? host_wdata_i[VW:0] : {on_next, f7_vnext_q};
-  // A marker at stage 1 reads its own target's V and type (old bank);
-  // otherwise the V and type ports follow the stream.
-  assign v_raddr = idle ? {bank_q, off[NIdxW-1:0]} : (mk1_q ? {bank_q, m1_idx_q} : {rbank, s1_pre});
+  // Lane a's V port follows the stream (and serves the host); lane b's reads
+  // a marker's own target (old bank) at stage 1, else its stream.
+  assign v_raddr = idle ? {bank_q, off[NIdxW-1:0]} : {rbank, s1_pre};
   lw_ram_1r1w #(.Width(VW + 1), .Depth(2 * LwMaxNeurons)) u_v (
     .clk_i, .we_i(v_we), .waddr_i(v_waddr), .wdata_i(v_wdata), .raddr_i(v_raddr), .rdata_o(v_rdata)
   );
   // Lane b's copies of V, type and the activation table: the same writes,
   // their own read port.
   lw_ram_1r1w #(.Width(VW + 1), .Depth(2 * LwMaxNeurons)) u_v_b (
-    .clk_i, .we_i(v_we), .waddr_i(v_waddr), .wdata_i(v_wdata), .raddr_i({rbank, s1b_pre}), .rdata_o(vb_rdata)
+    .clk_i, .we_i(v_we), .waddr_i(v_waddr), .wdata_i(v_wdata),
+    .raddr_i(mk1_q ? {bank_q, m1_idx_q} : {rbank, s1b_pre}), .rdata_o(vb_rdata)
   );
 
   lw_ram_1r1w #(.Width(1), .Depth(LwMaxNeurons)) u_type (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionType))), .waddr_i(off[NIdxW-1:0]), .wdata_i(host_wdata_i[0]),
-    .raddr_i(idle ? off[NIdxW-1:0] : (mk1_q ? m1_idx_q : s1_pre)), .rdata_o(type_rdata)
+    .raddr_i(idle ? off[NIdxW-1:0] : s1_pre), .rdata_o(type_rdata)
   );
   lw_ram_1r1w #(.Width(1), .Depth(LwMaxNeurons)) u_type_b (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionType))), .waddr_i(off[NIdxW-1:0]), .wdata_i(host_wdata_i[0]),
-    .raddr_i(s1b_pre), .rdata_o(typeb_rdata)
+    .raddr_i(mk1_q ? m1_idx_q : s1b_pre), .rdata_o(typeb_rdata)
   );
   lw_ram_1r1w #(.Width(VW), .Depth(LwMaxNeurons)) u_iext (
     .clk_i, .we_i(mem_wr && hit(region, 4'(LwRegionIExt))), .waddr_i(off[NIdxW-1:0]),
@@ -772,7 +783,7 @@ module lw_engine #(
   assign th_we = idle ? (mem_wr && hit(region, 4'(LwRegionTheta))) : g4_v_q;
   lw_ram_1r1w #(.Width(KW), .Depth(LwMaxMuscles)) u_theta (
     .clk_i, .we_i(th_we), .waddr_i(idle ? off[MIdxW-1:0] : g4_idx_q),
-    .wdata_i(idle ? host_wdata_i[KW-1:0] : theta_next), .raddr_i(idle ? off[MIdxW-1:0] : m4_idx_q[MIdxW-1:0]),
+    .wdata_i(idle ? host_wdata_i[KW-1:0] : theta_next), .raddr_i(idle ? off[MIdxW-1:0] : m5_idx_q[MIdxW-1:0]),
     .rdata_o(theta_rdata)
   );
   lw_ram_1r1w #(.Width(EEndW), .Depth(LwMaxMuscles)) u_mrowend (

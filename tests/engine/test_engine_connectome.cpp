@@ -45,9 +45,9 @@ TEST(EngineConnectome, RtlMatchesHlsForTenThousandSteps) {
   hls::load(rtl, *img.config, *img.state);
   const uint32_t formula = hls::step_cycles(*img.config);
   // 2194 chemical + 2 x 514 gap (517 pairs less 3 self-pairs) + 552 neuromuscular entries,
-  // two per cycle: between every row even and every row odd.
+  // two per cycle: between every row odd and every row even.
   EXPECT_EQ(hls::entries_visited(*img.config), 3774);
-  EXPECT_GE(formula, 3774u / 2 + 282 + 95 + hls::kStepOverheadCycles);
+  EXPECT_GE(formula, (3774u - 282 - 95) / 2 + 282 + 95 + hls::kStepOverheadCycles);
   EXPECT_LE(formula, hls::step_cycles_at_most(282, 95, 3774));
 
   std::vector<int> inputs;

@@ -187,9 +187,9 @@ TEST(NetworkCompile, EntriesAreSortedByTargetAndLoadable) {
   EXPECT_EQ(hls::entry_kind(c.entry[1]), hls::kKindGap);
   EXPECT_EQ(hls::entry_index(c.entry[1]), 1);
   EXPECT_EQ(hls::entries_visited(c), 6);
-  // Rows of 2, 1, 1 | 0, 2, 0 entries: one cycle per pair (or odd last
-  // entry), one marker per row, and the fixed overhead.
-  EXPECT_EQ(hls::step_cycles(c), (1u + 1 + 1) + (0 + 1 + 0) + 3 + 3 + hls::kStepOverheadCycles);
+  // Rows of 2, 1, 1 | 0, 2, 0 entries: one cycle per pair, one marker per
+  // row (an odd row's last entry goes with it), and the fixed overhead.
+  EXPECT_EQ(hls::step_cycles(c), (1u + 0 + 0) + (0 + 1 + 0) + 3 + 3 + hls::kStepOverheadCycles);
 }
 
 }  // namespace
