@@ -281,6 +281,48 @@ TEST(EngineEquivalence, ThresholdBoundaries) {
   }
 }
 
+// A row's sums are exact and saturate once, when the row is complete: five
+// entries of +1.953 and five of -1.953 from a latched-on neuron sum to 0,
+// although the first five alone (9.77) are past S's +8. Under the first
+// engine's rule (saturate after every entry) the same row gave a drive of
+// -1.766. Hand-computed: neuron 1 (no leak, no other input) keeps its V;
+// the muscle's theta relaxes towards a drive of 0 by alpha = 0.1 of its
+// 0.5 (8192 - round(1638 * 8192 / 2^14) = 8192 - 819 = 7373, against 4916
+// under the old rule). Cycles: the empty row and the two rows of 10 entries
+// (5 pairs and a marker each) and the overhead, 1 + 6 + 6 + 24.
+TEST(EngineEquivalence, RowSumsSaturateOnceWhenTheRowIsComplete) {
+  auto c = std::make_unique<hls::EngineConfig>();
+  auto s = std::make_unique<hls::EngineState>();
+  c->n_neurons = 2;
+  c->n_muscles = 1;
+  c->type[0] = 1;  // latched on and held there: V 0 between thresholds far away
+  s->v[0] = 0, s->on[0] = 1, c->v_on[0] = 30000, c->v_off[0] = -30000;
+  c->type[1] = 0;
+  s->v[1] = -35 * 256;  // -35 mV
+  c->e_exc = 0;
+  c->e_inh = -70 * 256;
+  constexpr int32_t kW = 32000;  // 1.953 in Q1.14
+  for (int k = 0; k < 10; ++k) {
+    c->entry[k] = hls::make_entry(hls::kKindExc, 0, k < 5 ? kW : -kW);
+    c->entry[10 + k] = hls::make_entry(hls::kKindExc, 0, k < 5 ? kW : -kW);
+  }
+  c->row_end[0] = 0;
+  c->row_end[1] = 10;
+  c->muscle_row_end[0] = 20;
+  c->muscle_alpha = 1638;  // 0.1
+  c->theta_max = hls::kKOne;
+  s->theta[0] = 8192;  // 0.5
+  hls::HlsHostPort golden;
+  engine::RtlHostPort rtl;
+  hls::load(golden, *c, *s);
+  hls::load(rtl, *c, *s);
+  for (hls::HostPort* port : {static_cast<hls::HostPort*>(&rtl), static_cast<hls::HostPort*>(&golden)}) {
+    EXPECT_EQ(port->step(), 1u + 6 + 6 + 24);
+    EXPECT_EQ(port->read(address(hls::kRegionV, 1)), static_cast<uint16_t>(-35 * 256));
+    EXPECT_EQ(port->read(address(hls::kRegionTheta, 0)), 7373u);
+  }
+}
+
 // A hung engine (fault injection: done never rises) ends the step with an
 // error that names the step, never a hang of the host.
 TEST(EngineHostPort, HangFaultIsReportedNotWaitedFor) {
