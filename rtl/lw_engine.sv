@@ -10,10 +10,10 @@
 // cycle of its own if not; the marker hands the row's sums to a finish
 // pipeline of its own (four multipliers for a neuron, one for a muscle), so
 // finishing one target overlaps streaming the next and a target costs half
-// its entries (rounded down) plus one cycle. The entry list is split into an even and an
-// odd bank (two SPRAMs each), so any two consecutive entries are read in one
-// cycle; each lane has its own copy of the V bank, the type bits and the
-// activation table. The row sums are exact (wide enough for a full entry
+// its entries (rounded down) plus one cycle. The entry list is split into an
+// even and an odd bank (two SPRAMs each), so any two consecutive entries are
+// read in one cycle; each lane has its own copy of the V bank, the type bits
+// and the activation table. The row sums are exact (wide enough for a full entry
 // memory) and saturate once, when the row is complete, so the lanes' order
 // does not matter. Neurons read the old bank of V and write the new one, so
 // the result does not depend on the update order; muscles read the new bank,
@@ -103,10 +103,6 @@ module lw_engine #(
   function automatic logic signed [KW-1:0] sat_k(input logic signed [XW-1:0] x);
     if (&x[XW-1:KW-1] || ~|x[XW-1:KW-1]) sat_k = x[KW-1:0];
     else sat_k = {x[XW-1], {(KW - 1){!x[XW-1]}}};
-  endfunction
-  function automatic logic signed [SW-1:0] sat_s(input logic signed [XW-1:0] x);
-    if (&x[XW-1:SW-1] || ~|x[XW-1:SW-1]) sat_s = x[SW-1:0];
-    else sat_s = {x[XW-1], {(SW - 1){!x[XW-1]}}};
   endfunction
   function automatic logic signed [PW-1:0] sat_p(input logic signed [XW-1:0] x);
     if (&x[XW-1:PW-1] || ~|x[XW-1:PW-1]) sat_p = x[PW-1:0];
