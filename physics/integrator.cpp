@@ -32,6 +32,16 @@ namespace {
 // the bit. With lower_only, A holds only its lower triangle (row >= col),
 // all that the sparse LDL^T reads of a symmetric matrix: half the values to
 // add, and each stored one the same as in the full A.
+//
+// Every Jacobian block is a dense 3x3 block of nodes (a, b), so in A's
+// compressed columns its three rows of each column sit side by side: a
+// block is found by one slot per column, and the entries to store follow
+// from a and b alone (all nine below the diagonal, none above it, the
+// lower six on it). The values are zeroed before the masses are added
+// rather than assigned on their first contribution: 0 + x is x for every x
+// but -0, so at most the sign of an exact zero could differ from
+// setFromTriplets' sums, and only in an entry whose every contribution is a
+// zero.
 class SystemPattern {
  public:
   // Builds A and its pattern from the triplets.
@@ -39,43 +49,47 @@ class SystemPattern {
              SparseMatrix& a) {
     lower_only_ = lower_only;
     rebuild(mass, damping, stiffness, dt, a);
-    damping_begin_ = mass.size();
-    stiffness_begin_ = mass.size() + damping.size();
+    damping_begin_ = 0;
+    stiffness_begin_ = damping.size();
+    stiffness_end_ = damping.size() + stiffness.size();
   }
 
   // Whether A's pattern is built, with this storage, for the blocks.
-  bool takes_blocks(bool lower_only) const { return !rows_.empty() && lower_only == lower_only_; }
+  bool takes_blocks(bool lower_only) const { return !mass_slot_.empty() && lower_only == lower_only_; }
 
-  // One part of A's entries as blocks: each entry times `scale` into its
-  // slot, and with kv, kv += K v. A block's first entry is checked against
+  // One part of A's entries as blocks: each stored entry times `scale` into
+  // its slot, and with kv, kv += K v. A block's nodes are checked against
   // the pattern (a different node pair would be a different force
-  // assembly); the stepper checks that every entry came.
+  // assembly); the stepper checks that every block came.
   class MatrixBlocks final : public JacobianBlocks {
    public:
     MatrixBlocks(const SystemPattern& pattern, std::size_t begin, std::size_t end, double scale, SparseMatrix& a,
                  VecX* kv, const VecX& v)
-        : pattern_(pattern), k_(begin), end_(end), value_(a.valuePtr()), scale_(scale),
+        : pattern_(pattern), k_(begin / 9), end_(end / 9), value_(a.valuePtr()), scale_(scale),
           kv_(kv ? kv->data() : nullptr), v_(v.data()) {}
     void add(int a, int b, const Mat3& block) override {
-      if (end_ - k_ < 9 || pattern_.rows_[k_] != 3 * a || pattern_.cols_[k_] != 3 * b)
+      if (k_ == end_ || pattern_.block_node_[k_] != std::pair{a, b})
         throw std::logic_error("system matrix: a Jacobian block outside the pattern built on the first step");
-      const int* slot = pattern_.slot_.data() + k_;
-      k_ += 9;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) {
-          const int s = *slot++;
-          const double k = block(r, c);
-          const double v = scale_ * k;  // exact for scale 1 (the masses)
-          if (s >= 0)
-            value_[s] += v;
-          else if (s != kNotStored)
-            value_[~s] = v;
-          if (kv_) kv_[3 * a + r] += k * v_[3 * b + c];
-        }
+      const int* column = pattern_.block_column_.data() + 3 * k_;
+      ++k_;
+      const bool all = !pattern_.lower_only_ || a > b;
+      for (int c = 0; c < 3; ++c) {
+        // Column c's stored rows of the block are r0..2, in consecutive slots
+        // from column[c] (which is where row r0 sits, less r0).
+        const int r0 = all ? 0 : a == b ? c : 3;
+        double* slot = value_ + column[c];
+        for (int r = r0; r < 3; ++r) slot[r] += scale_ * block(r, c);  // exact for scale 1 (the masses)
+      }
+      if (kv_) add_kv(a, b, block);
     }
     bool finished() const { return k_ == end_; }
 
    private:
+    void add_kv(int a, int b, const Mat3& block) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) kv_[3 * a + r] += block(r, c) * v_[3 * b + c];
+    }
+
     const SystemPattern& pattern_;
     std::size_t k_, end_;
     double* value_;
@@ -84,78 +98,99 @@ class SystemPattern {
     const double* v_;
   };
 
-  // After takes_blocks: assigns the masses, then returns the damping's and
-  // the stiffness's blocks, to be given in that order.
+  // After takes_blocks: zeroes A's values and adds the masses, then returns
+  // the damping's and the stiffness's blocks, to be given in that order.
   MatrixBlocks damping(const Triplets& mass, double dt, SparseMatrix& a, const VecX& v) const {
-    std::size_t k = 0;
-    if (!add(mass, 1.0, a.valuePtr(), k) || k != damping_begin_)
+    std::fill(a.valuePtr(), a.valuePtr() + a.nonZeros(), 0.0);
+    if (!add(mass, a.valuePtr()))
       throw std::logic_error("system matrix: masses outside the pattern built on the first step");
     return MatrixBlocks(*this, damping_begin_, stiffness_begin_, dt, a, nullptr, v);
   }
   MatrixBlocks stiffness(double dt, SparseMatrix& a, VecX& kv, const VecX& v) const {
-    return MatrixBlocks(*this, stiffness_begin_, rows_.size(), dt * dt, a, &kv, v);
+    return MatrixBlocks(*this, stiffness_begin_, stiffness_end_, dt * dt, a, &kv, v);
   }
 
  private:
-  // Adds the triplets' values (the masses) while each one's position follows
-  // the pattern; false at the first that does not. slot_ >= 0: add to that
-  // entry; kNotStored: above the diagonal of a lower-only A; otherwise the
-  // first contribution to entry ~slot_, assigned (not added to a zero, so
-  // that even the sign of a zero matches setFromTriplets).
-  bool add(const Triplets& list, double scale, double* value, std::size_t& k) const {
-    for (const Triplet& t : list) {
-      if (t.row() != rows_[k] || t.col() != cols_[k]) return false;
-      const int s = slot_[k++];
-      const double v = scale * t.value();  // exact for scale 1 (the masses)
-      if (s >= 0)
-        value[s] += v;
-      else if (s != kNotStored)
-        value[~s] = v;
+  // Adds the masses while each one's position follows the pattern; false at
+  // the first that does not.
+  bool add(const Triplets& mass, double* value) const {
+    if (mass.size() != mass_slot_.size()) return false;
+    for (std::size_t k = 0; k < mass.size(); ++k) {
+      const Triplet& t = mass[k];
+      if (t.row() != t.col() || t.row() != mass_row_[k]) return false;
+      value[mass_slot_[k]] += t.value();
     }
     return true;
   }
-
-  static constexpr int kNotStored = std::numeric_limits<int>::min();
 
   void rebuild(const Triplets& mass, const Triplets& damping, const Triplets& stiffness, double dt,
                SparseMatrix& a) {
     const Eigen::Index n = a.rows();
     Triplets all;
     all.reserve(mass.size() + damping.size() + stiffness.size());
-    rows_.clear();
-    cols_.clear();
     for (const Triplet& t : mass) all.emplace_back(t.row(), t.col(), t.value());
     for (const Triplet& t : damping) all.emplace_back(t.row(), t.col(), dt * t.value());
     for (const Triplet& t : stiffness) all.emplace_back(t.row(), t.col(), dt * dt * t.value());
-    for (const Triplet& t : all) {
-      rows_.push_back(t.row());
-      cols_.push_back(t.col());
-    }
     if (lower_only_)
       all.erase(std::remove_if(all.begin(), all.end(), [](const Triplet& t) { return t.row() < t.col(); }), all.end());
     a.resize(n, n);
     a.setFromTriplets(all.begin(), all.end());
     a.makeCompressed();
-    slot_.resize(rows_.size());
-    std::vector<bool> seen(static_cast<std::size_t>(a.nonZeros()), false);
+
     const int* outer = a.outerIndexPtr();
     const int* inner = a.innerIndexPtr();
-    for (std::size_t k = 0; k < rows_.size(); ++k) {
-      if (lower_only_ && rows_[k] < cols_[k]) {
-        slot_[k] = kNotStored;
-        continue;
+    auto slot = [&](int row, int col) {
+      const int* begin = inner + outer[col];
+      const int* end = inner + outer[col + 1];
+      const int* found = std::lower_bound(begin, end, row);
+      if (found == end || *found != row) throw std::logic_error("system matrix: an entry missing from its pattern");
+      return static_cast<int>(found - inner);
+    };
+    mass_row_.clear();
+    mass_slot_.clear();
+    for (const Triplet& t : mass) {
+      if (t.row() != t.col()) throw std::logic_error("system matrix: the mass matrix is not diagonal");
+      mass_row_.push_back(t.row());
+      mass_slot_.push_back(slot(t.row(), t.col()));
+    }
+    // The blocks, nine triplets each as add_block writes them; for each
+    // column of a block, the slot its first stored row would have, less that
+    // row, so that row r is at column + r.
+    block_node_.clear();
+    block_column_.clear();
+    for (const Triplets* part : {&damping, &stiffness}) {
+      if (part->size() % 9 != 0) throw std::logic_error("system matrix: a Jacobian that is not in 3x3 blocks");
+      for (std::size_t k = 0; k < part->size(); k += 9) {
+        const Triplet& t = (*part)[k];
+        const int a_node = t.row() / 3, b_node = t.col() / 3;
+        for (int e = 0; e < 9; ++e)
+          if ((*part)[k + e].row() != 3 * a_node + e / 3 || (*part)[k + e].col() != 3 * b_node + e % 3)
+            throw std::logic_error("system matrix: a Jacobian block not in add_block's order");
+        block_node_.emplace_back(a_node, b_node);
+        const bool all_rows = !lower_only_ || a_node > b_node;
+        for (int c = 0; c < 3; ++c) {
+          const int col = 3 * b_node + c;
+          const int r0 = all_rows ? 0 : a_node == b_node ? c : 3;
+          if (r0 == 3) {
+            block_column_.push_back(0);  // nothing stored
+            continue;
+          }
+          const int first = slot(3 * a_node + r0, col);
+          // The block's rows must be consecutive in the column.
+          for (int r = r0 + 1; r < 3; ++r)
+            if (slot(3 * a_node + r, col) != first + (r - r0))
+              throw std::logic_error("system matrix: a block's rows are not consecutive in its column");
+          block_column_.push_back(first - r0);
+        }
       }
-      const int* begin = inner + outer[cols_[k]];
-      const int* end = inner + outer[cols_[k] + 1];
-      const int s = static_cast<int>(std::lower_bound(begin, end, rows_[k]) - inner);
-      slot_[k] = seen[static_cast<std::size_t>(s)] ? s : ~s;
-      seen[static_cast<std::size_t>(s)] = true;
     }
   }
 
-  std::vector<int> rows_, cols_, slot_;
+  std::vector<int> mass_row_, mass_slot_;
+  std::vector<std::pair<int, int>> block_node_;  // (a, b) of each block, damping then stiffness
+  std::vector<int> block_column_;                // 3 per block: column c's slot of row 0 (see rebuild)
   bool lower_only_ = false;
-  std::size_t damping_begin_ = 0, stiffness_begin_ = 0;  // where each part's entries start
+  std::size_t damping_begin_ = 0, stiffness_begin_ = 0, stiffness_end_ = 0;  // where each part's blocks start, in entries
 };
 
 }  // namespace
