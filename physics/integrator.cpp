@@ -72,22 +72,39 @@ class SystemPattern {
         throw std::logic_error("system matrix: a Jacobian block outside the pattern built on the first step");
       const int* column = pattern_.block_column_.data() + 3 * k_;
       ++k_;
-      const bool all = !pattern_.lower_only_ || a > b;
-      for (int c = 0; c < 3; ++c) {
-        // Column c's stored rows of the block are r0..2, in consecutive slots
-        // from column[c] (which is where row r0 sits, less r0).
-        const int r0 = all ? 0 : a == b ? c : 3;
-        double* slot = value_ + column[c];
-        for (int r = r0; r < 3; ++r) slot[r] += scale_ * block(r, c);  // exact for scale 1 (the masses)
+      // Column c's stored rows of the block are r0..2, in consecutive slots
+      // from column[c] (which is where row r0 sits, less r0).
+      if (!pattern_.lower_only_ || a > b) {
+        for (int c = 0; c < 3; ++c) {
+          double* slot = value_ + column[c];
+          slot[0] += scale_ * block(0, c);
+          slot[1] += scale_ * block(1, c);
+          slot[2] += scale_ * block(2, c);
+        }
+      } else if (a == b) {
+        for (int c = 0; c < 3; ++c) {
+          double* slot = value_ + column[c];
+          for (int r = c; r < 3; ++r) slot[r] += scale_ * block(r, c);
+        }
       }
       if (kv_) add_kv(a, b, block);
     }
     bool finished() const { return k_ == end_; }
 
    private:
+    // kv_a += block v_b, each row summed in the order of the triplets (and
+    // in locals: the compiler cannot know that kv_ aliases neither v_ nor
+    // the block).
     void add_kv(int a, int b, const Mat3& block) {
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) kv_[3 * a + r] += block(r, c) * v_[3 * b + c];
+      const double v0 = v_[3 * b], v1 = v_[3 * b + 1], v2 = v_[3 * b + 2];
+      double* out = kv_ + 3 * a;
+      for (int r = 0; r < 3; ++r) {
+        double sum = out[r];
+        sum += block(r, 0) * v0;
+        sum += block(r, 1) * v1;
+        sum += block(r, 2) * v2;
+        out[r] = sum;
+      }
     }
 
     const SystemPattern& pattern_;
