@@ -58,4 +58,50 @@ if(LOCKWORM_SANITIZE)
   target_compile_options(lockworm_rtl_model PRIVATE -fno-sanitize=alignment)
 endif()
 
+# Profile feedback: g++ lays out and inlines the model's code by the branch
+# counts of a training run (rtl/profile_training.cpp: the closed loop's host
+# traffic on random networks of the motor circuit's and the connectome's
+# size). The Verilated model is a few long, branchy functions per clock
+# edge, and the counts take about a quarter off the connectome-sized step
+# (docs/performance.md). Only the machine code changes, so the model is
+# the same to the bit, and every rtl test runs on the profiled one. The
+# training copy lockworm_rtl_training compiles the model's own generated
+# sources with -fprofile-generate (the same files, so that g++ matches
+# each function's counts to it); the trainer's count files, written beside
+# that copy's objects, are copied beside the model's, where -fprofile-use
+# reads them. Only with g++ and optimisation: not in the sanitizer and
+# fuzz trees.
+option(LOCKWORM_RTL_PROFILE "Compile the Verilated engine with profile feedback from a training run" ON)
+if(LOCKWORM_RTL_PROFILE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT LOCKWORM_SANITIZE
+   AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_library(lockworm_rtl_training STATIC)
+  get_target_property(model_sources lockworm_rtl_model SOURCES)
+  list(FILTER model_sources INCLUDE REGEX "[.]cpp$")
+  target_sources(lockworm_rtl_training PRIVATE ${model_sources})
+  foreach(property INCLUDE_DIRECTORIES INTERFACE_INCLUDE_DIRECTORIES COMPILE_DEFINITIONS COMPILE_OPTIONS
+                   COMPILE_FEATURES LINK_LIBRARIES INTERFACE_LINK_LIBRARIES VERILATOR_TRACE VERILATOR_TRACE_FST)
+    get_target_property(value lockworm_rtl_model ${property})
+    if(value)
+      set_property(TARGET lockworm_rtl_training PROPERTY ${property} "${value}")
+    endif()
+  endforeach()
+  target_compile_options(lockworm_rtl_training PRIVATE -fprofile-generate -fprofile-update=single)
+  add_executable(lw_rtl_profile_training profile_training.cpp ${PROJECT_SOURCE_DIR}/engine/rtl_host_port.cpp)
+  target_link_libraries(lw_rtl_profile_training PRIVATE lockworm_rtl_training lockworm_hls -fprofile-generate)
+  set(profile_stamp ${CMAKE_CURRENT_BINARY_DIR}/rtl_profile.stamp)
+  add_custom_command(
+    OUTPUT ${profile_stamp}
+    COMMAND ${CMAKE_COMMAND} -DTRAINER=$<TARGET_FILE:lw_rtl_profile_training>
+            -DOBJECTS=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles -DFROM=lockworm_rtl_training.dir
+            -DTO=lockworm_rtl_model.dir -DSTAMP=${profile_stamp} -P ${CMAKE_CURRENT_SOURCE_DIR}/profile_copy.cmake
+    DEPENDS lw_rtl_profile_training ${CMAKE_CURRENT_SOURCE_DIR}/profile_copy.cmake
+    COMMENT "Training run of the Verilated engine for its profile feedback"
+    VERBATIM)
+  add_custom_target(lockworm_rtl_profile DEPENDS ${profile_stamp})
+  add_dependencies(lockworm_rtl_model lockworm_rtl_profile)
+  # -fprofile-partial-training: code the run never reached is still
+  # optimised for speed, not for size.
+  target_compile_options(lockworm_rtl_model PRIVATE -fprofile-use -fprofile-partial-training -Wno-missing-profile)
+endif()
+
 add_subdirectory(fpga)
