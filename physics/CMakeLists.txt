@@ -16,3 +16,4 @@ add_library(lockworm_physics STATIC
 )
 target_include_directories(lockworm_physics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lockworm_physics PUBLIC Eigen3::Eigen lockworm_anatomy PRIVATE lockworm_cholmod lockworm_warnings)
+target_compile_options(lockworm_physics PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
