@@ -70,7 +70,10 @@ endif()
 # each function's counts to it); the trainer's count files, written beside
 # that copy's objects, are copied beside the model's, where -fprofile-use
 # reads them. Only with g++ and optimisation: not in the sanitizer and
-# fuzz trees.
+# fuzz trees. The model's objects are rebuilt when its sources change (the
+# training runs first); a change to the trainer alone (or to the host port
+# it drives) retrains, but the model keeps the older counts, which still
+# match its code, until its next rebuild.
 option(LOCKWORM_RTL_PROFILE "Compile the Verilated engine with profile feedback from a training run" ON)
 if(LOCKWORM_RTL_PROFILE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT LOCKWORM_SANITIZE
    AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")

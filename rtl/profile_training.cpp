@@ -3,10 +3,13 @@
 // (engine/backend.cpp) on the instrumented model. Each network is loaded,
 // then every step writes some external drives, runs the engine, and reads
 // back every V and theta. The networks are random, of the motor circuit's
-// and of the somatic connectome's size (bench/neural_bench.cpp), so the
-// build needs no connectome tables; what the counts record (which states
-// the engine passes through, how often the host reads and writes) is the
-// same for the real wiring.
+// size, the somatic connectome's and the engine's capacity
+// (bench/neural_bench.cpp), so the build needs no connectome tables; what
+// the counts record (which states the engine passes through, how often the
+// host reads and writes) is the same for the real wiring. Each network gets
+// about the same number of simulated cycles: trained on the short rows of
+// the two smaller networks alone, the model ran the capacity network's
+// long rows 4 % slower than without the profile.
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -41,8 +44,9 @@ void train(const lockworm::hls::RandomSpec& spec, int steps, std::mt19937_64& rn
 int main() {
   try {
     std::mt19937_64 rng(42);
-    train({80, 600, 95, 200, 0.0}, 1000, rng);
+    train({80, 600, 95, 200, 0.0}, 4000, rng);
     train({282, 3228, 95, 552, 0.0}, 1000, rng);
+    train({512, 15384, 128, 1000, 0.0}, 250, rng);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lw_rtl_profile_training: %s\n", e.what());
     return 1;
