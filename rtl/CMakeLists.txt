@@ -60,8 +60,8 @@ endif()
 
 # Profile feedback: g++ lays out and inlines the model's code by the branch
 # counts of a training run (rtl/profile_training.cpp: the closed loop's host
-# traffic on random networks of the motor circuit's and the connectome's
-# size). The Verilated model is a few long, branchy functions per clock
+# traffic on random networks of the motor circuit's, the connectome's and
+# the capacity's size). The Verilated model is a few long, branchy functions per clock
 # edge, and the counts take about a quarter off the connectome-sized step
 # (docs/performance.md). Only the machine code changes, so the model is
 # the same to the bit, and every rtl test runs on the profiled one. The
