@@ -351,8 +351,8 @@ void Stepper::step(State& s) {
 
   // Free motion: A dv = rhs.
   VecX& dv = w.dv;
-  // The sparse factor of A, once it is needed this step (CHOLMOD always;
-  // CG only when there are contacts).
+  // The sparse factor of A, once it is needed this step (the direct solver
+  // always; CG only when there are contacts).
   bool factored = false;
   auto factor = [&] {
     if (factored) return;
@@ -361,7 +361,8 @@ void Stepper::step(State& s) {
       w.analysed = true;
     }
     if (!w.ldlt.factorize(w.matrix))
-      throw DivergenceError(s.step, s.time, -1, "system matrix is not positive definite (CHOLMOD)");
+      throw DivergenceError(s.step, s.time, -1,
+                            "system matrix is not positive definite (its block Cholesky factorisation failed)");
     factored = true;
   };
   if (!implicit) {
@@ -373,7 +374,7 @@ void Stepper::step(State& s) {
         for (int i = 0; i < dofs; ++i) w.mass.emplace_back(i, i, m.mass()[i]);
       if (w.matrix.rows() != dofs) w.matrix.resize(dofs, dofs);
       // A new pattern (only ever the first step) needs a new analysis.
-      // CG multiplies by the whole of A; CHOLMOD reads its lower triangle.
+      // CG multiplies by the whole of A; the factorisation reads its lower triangle.
       w.pattern.build(w.mass, w.forces.damping, w.forces.stiffness, dt, direct, w.matrix);
       w.analysed = false;
       // K v straight from the triplets: building K as a matrix costs more.

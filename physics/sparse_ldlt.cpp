@@ -1,11 +1,13 @@
 #include "physics/sparse_ldlt.hpp"
 
-#include <Eigen/CholmodSupport>
+#include <cholmod.h>
+
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace lockworm::physics {
@@ -13,163 +15,190 @@ namespace lockworm::physics {
 namespace {
 
 // Right-hand sides solved together by inverse_submatrix. The requested dofs
-// are taken in pivot order, so a block's columns start within a few rows of
-// each other (the three dofs of a node are adjacent pivots) and every entry
-// of L read is used kBlock times. Measured on the worm: 8 is 15-20 % faster
-// than 4, 12 no better than 8.
+// are taken in pivot order, so a block's columns start within a few nodes of
+// each other and every block of L read is used kBlock times. Measured on the
+// worm: 8 is 15-20 % faster than 4, 12 no better than 8.
 constexpr int kBlock = 8;
-// One row of that block, held in registers (a local copy also tells the
-// compiler that the updates of other rows cannot change it).
-using Row = Eigen::Array<double, 1, kBlock>;
+// factorize() scatters A's values into blocks_ as one array of doubles.
+static_assert(sizeof(Mat3) == 9 * sizeof(double));
+// One node's three rows of that block, held in registers.
+using Rows = Eigen::Matrix<double, 3, kBlock, Eigen::RowMajor>;
+using RowsMap = Eigen::Map<Rows>;
 
-[[noreturn]] void fail(const char* what, const cholmod_common& c) {
-  throw std::runtime_error(std::string("SparseLdlt: ") + what + " failed (CHOLMOD status " +
-                           std::to_string(c.status) + ")");
-}
-
-// A dense column vector as CHOLMOD sees it, sharing the data.
-cholmod_dense view(const VecX& b) {
-  cholmod_dense d{};
-  d.nrow = static_cast<std::size_t>(b.size());
-  d.ncol = 1;
-  d.nzmax = d.nrow;
-  d.d = d.nrow;
-  d.x = const_cast<double*>(b.data());  // CHOLMOD reads B only
-  d.z = nullptr;
-  d.xtype = CHOLMOD_REAL;
-  d.dtype = CHOLMOD_DOUBLE;
-  return d;
-}
-
-// triu(P A P^T) as CHOLMOD reads it (stype +1, rows unsorted), sharing the
-// vectors' data.
-cholmod_sparse view_upper(int n, std::vector<int>& start, std::vector<int>& row, std::vector<double>& value) {
-  cholmod_sparse c{};
-  c.nrow = c.ncol = static_cast<std::size_t>(n);
-  c.nzmax = value.size();
-  c.p = start.data();
-  c.i = row.data();
-  c.x = value.data();
-  c.stype = 1;
-  c.itype = CHOLMOD_INT;
-  c.xtype = CHOLMOD_REAL;
-  c.dtype = CHOLMOD_DOUBLE;
-  c.sorted = 0;
-  c.packed = 1;
-  return c;
+// CHOLMOD's fill-reducing ordering (AMD, postordered: every node's parent in
+// the elimination tree comes after it) of a symmetric pattern given by its
+// lower triangle, one sorted column per node with its diagonal.
+std::vector<int> fill_reducing_order(int nodes, std::vector<int>& start, std::vector<int>& row) {
+  cholmod_common common;
+  cholmod_start(&common);
+  common.print = 0;  // failures are thrown, not printed
+  std::vector<double> value(row.size(), 1.0);
+  cholmod_sparse pattern{};
+  pattern.nrow = pattern.ncol = static_cast<std::size_t>(nodes);
+  pattern.nzmax = row.size();
+  pattern.p = start.data();
+  pattern.i = row.data();
+  pattern.x = value.data();
+  pattern.stype = -1;
+  pattern.itype = CHOLMOD_INT;
+  pattern.xtype = CHOLMOD_REAL;
+  pattern.dtype = CHOLMOD_DOUBLE;
+  pattern.sorted = 1;
+  pattern.packed = 1;
+  cholmod_factor* symbolic = cholmod_analyze(&pattern, &common);
+  if (symbolic == nullptr) {
+    const int status = common.status;
+    cholmod_finish(&common);
+    throw std::runtime_error("SparseLdlt: CHOLMOD's ordering failed (status " + std::to_string(status) + ")");
+  }
+  const int* perm = static_cast<const int*>(symbolic->Perm);
+  std::vector<int> order(perm, perm + nodes);
+  cholmod_free_factor(&symbolic, &common);
+  cholmod_finish(&common);
+  return order;
 }
 
 }  // namespace
 
-SparseLdlt::SparseLdlt() : common_(new cholmod_common) {
-  cholmod_start(common_);
-  // Eigen::CholmodDecomposition's settings (final_asis: keep LDL^T as
-  // computed), but always simplicial: see the header.
-  common_->final_asis = 1;
-  common_->supernodal = CHOLMOD_SIMPLICIAL;
-  // Failures are reported to the caller (a thrown error, or factorize()
-  // returning false); CHOLMOD's own messages would go to stdout.
-  common_->print = 0;
-}
-
-SparseLdlt::~SparseLdlt() {
-  cholmod_free_dense(&solution_, common_);
-  cholmod_free_dense(&work_y_, common_);
-  cholmod_free_dense(&work_e_, common_);
-  cholmod_free_factor(&factor_, common_);
-  cholmod_finish(common_);
-  delete common_;
-}
-
 void SparseLdlt::analyse(const SparseMatrix& a) {
   if (a.rows() != a.cols()) throw std::invalid_argument("SparseLdlt::analyse: matrix is not square");
-  cholmod_free_factor(&factor_, common_);
+  if (a.rows() % 3 != 0)
+    throw std::invalid_argument("SparseLdlt::analyse: size " + std::to_string(a.rows()) +
+                                " is not a whole number of 3-dof nodes");
+  if (!a.isCompressed()) throw std::invalid_argument("SparseLdlt::analyse: matrix is not compressed");
   factorized_ = false;
   n_ = static_cast<int>(a.rows());
-  const std::size_t n = static_cast<std::size_t>(n_);
-
-  // CHOLMOD's choice of P (its fill-reducing ordering, postordered) on A.
-  {
-    cholmod_sparse view_a = Eigen::viewAsCholmod(a.selfadjointView<Eigen::Lower>());
-    cholmod_factor* chosen = cholmod_analyze(&view_a, common_);
-    if (chosen == nullptr) fail("analysis", *common_);
-    const int* perm = static_cast<const int*>(chosen->Perm);
-    pivot_dof_.assign(perm, perm + n);
-    cholmod_free_factor(&chosen, common_);
-  }
-  position_.assign(n, 0);
-  for (int k = 0; k < n_; ++k) position_[static_cast<std::size_t>(pivot_dof_[static_cast<std::size_t>(k)])] = k;
-
-  // triu(P A P^T) from A's lower triangle: entry (i, j), i >= j, moves to
-  // (min, max) of their pivot positions. Each column's entries are in the
-  // order CHOLMOD's own permuted transpose puts them (pivot by pivot, then
-  // A's order): the factorisation's sums follow that order.
-  a_start_.assign(a.outerIndexPtr(), a.outerIndexPtr() + n + 1);
+  nodes_ = n_ / 3;
+  const std::size_t nodes = static_cast<std::size_t>(nodes_);
+  a_start_.assign(a.outerIndexPtr(), a.outerIndexPtr() + n_ + 1);
   a_row_.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
-  std::vector<std::vector<std::pair<int, int>>> columns(n);  // (row, index in A's values)
-  for (int pj = 0; pj < n_; ++pj) {
-    const int j = pivot_dof_[static_cast<std::size_t>(pj)];
-    for (int k = a_start_[static_cast<std::size_t>(j)]; k < a_start_[static_cast<std::size_t>(j) + 1]; ++k) {
-      const int i = a_row_[static_cast<std::size_t>(k)];
-      if (i < j) continue;  // the upper triangle, when A stores both
-      const int pi = position_[static_cast<std::size_t>(i)];
-      columns[static_cast<std::size_t>(std::max(pi, pj))].emplace_back(std::min(pi, pj), k);
-    }
-  }
-  permuted_start_.assign(1, 0);
-  permuted_row_.clear();
-  value_of_.clear();
-  for (const auto& column : columns) {
-    for (const auto& [row, k] : column) {
-      permuted_row_.push_back(row);
-      value_of_.push_back(k);
-    }
-    permuted_start_.push_back(static_cast<int>(permuted_row_.size()));
-  }
-  permuted_value_.assign(permuted_row_.size(), 0.0);
-  permuted_b_.resize(n_);
 
-  // Its symbolic factorisation in the natural order: no reordering and no
-  // postorder, P being postordered already.
-  const int methods = common_->nmethods, ordering = common_->method[0].ordering, postorder = common_->postorder;
-  common_->nmethods = 1;
-  common_->method[0].ordering = CHOLMOD_NATURAL;
-  common_->postorder = 0;
-  cholmod_sparse c = view_upper(n_, permuted_start_, permuted_row_, permuted_value_);
-  factor_ = cholmod_analyze(&c, common_);
-  common_->nmethods = methods;
-  common_->method[0].ordering = ordering;
-  common_->postorder = postorder;
-  if (factor_ == nullptr) fail("analysis", *common_);
-  if (factor_->is_super) throw std::logic_error("SparseLdlt: CHOLMOD returned a supernodal factor");
-  if (factor_->ordering != CHOLMOD_NATURAL) throw std::logic_error("SparseLdlt: CHOLMOD reordered the permuted matrix");
+  // The node graph from A's lower triangle.
+  std::vector<std::vector<int>> below(nodes);  // per node: the nodes after it that it couples to
+  for (int c = 0; c < n_; ++c)
+    for (int k = a_start_[static_cast<std::size_t>(c)]; k < a_start_[static_cast<std::size_t>(c) + 1]; ++k) {
+      const int r = a_row_[static_cast<std::size_t>(k)];
+      if (r / 3 > c / 3) below[static_cast<std::size_t>(c / 3)].push_back(r / 3);
+    }
+  std::vector<int> start{0}, row;
+  for (std::size_t j = 0; j < nodes; ++j) {
+    std::sort(below[j].begin(), below[j].end());
+    below[j].erase(std::unique(below[j].begin(), below[j].end()), below[j].end());
+    row.push_back(static_cast<int>(j));
+    row.insert(row.end(), below[j].begin(), below[j].end());
+    start.push_back(static_cast<int>(row.size()));
+  }
+  node_at_ = nodes_ > 0 ? fill_reducing_order(nodes_, start, row) : std::vector<int>{};
+  position_.assign(nodes, 0);
+  for (int k = 0; k < nodes_; ++k) position_[static_cast<std::size_t>(node_at_[static_cast<std::size_t>(k)])] = k;
+
+  // The factor's block pattern by columns in pivot order: A's, and each
+  // column's below its parent (the first of its rows) merged into the
+  // parent's.
+  std::vector<std::vector<int>> column(nodes);
+  for (std::size_t j = 0; j < nodes; ++j)
+    for (const int i : below[j]) {
+      const int pi = position_[static_cast<std::size_t>(i)], pj = position_[j];
+      column[static_cast<std::size_t>(std::min(pi, pj))].push_back(std::max(pi, pj));
+    }
+  for (std::size_t j = 0; j < nodes; ++j) {
+    std::vector<int>& rows = column[j];
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    if (rows.empty()) continue;
+    std::vector<int>& parent = column[static_cast<std::size_t>(rows.front())];
+    parent.insert(parent.end(), rows.begin() + 1, rows.end());
+  }
+  column_start_.assign(1, 0);
+  block_row_.clear();
+  for (const std::vector<int>& rows : column) {
+    block_row_.insert(block_row_.end(), rows.begin(), rows.end());
+    column_start_.push_back(static_cast<int>(block_row_.size()));
+  }
+  const int l_blocks = static_cast<int>(block_row_.size());
+  // The index in blocks_ of L's block (i, j), i > j, which must exist.
+  const auto l_block = [&](int i, int j) {
+    const auto first = block_row_.begin() + column_start_[static_cast<std::size_t>(j)];
+    const auto last = block_row_.begin() + column_start_[static_cast<std::size_t>(j) + 1];
+    const auto found = std::lower_bound(first, last, i);
+    if (found == last || *found != i) throw std::logic_error("SparseLdlt: a block missing from the factor's pattern");
+    return nodes_ + static_cast<int>(found - block_row_.begin());
+  };
+
+  // Column j's updates, right-looking: every pair of its blocks (i, j) and
+  // (l, j) with i >= l updates block (i, l), or D_i.
+  update_start_.assign(1, 0);
+  updates_.clear();
+  for (int j = 0; j < nodes_; ++j) {
+    const int first = column_start_[static_cast<std::size_t>(j)], last = column_start_[static_cast<std::size_t>(j) + 1];
+    for (int bi = first; bi < last; ++bi)
+      for (int bl = first; bl <= bi; ++bl) {
+        const int i = block_row_[static_cast<std::size_t>(bi)], l = block_row_[static_cast<std::size_t>(bl)];
+        updates_.push_back({i == l ? i : l_block(i, l), nodes_ + bi, nodes_ + bl});
+      }
+    update_start_.push_back(static_cast<int>(updates_.size()));
+  }
+
+  // Where each of A's stored values goes (Mat3 is column-major: entry (r, c)
+  // of block b is double 9 b + 3 c + r).
+  scatter_.assign(a_row_.size(), -1);
+  mirror_.assign(a_row_.size(), -1);
+  for (int c = 0; c < n_; ++c)
+    for (int k = a_start_[static_cast<std::size_t>(c)]; k < a_start_[static_cast<std::size_t>(c) + 1]; ++k) {
+      const int r = a_row_[static_cast<std::size_t>(k)];
+      if (r < c) continue;  // the upper triangle, when A stores both
+      const int pr = position_[static_cast<std::size_t>(r / 3)], pc = position_[static_cast<std::size_t>(c / 3)];
+      const std::size_t at = static_cast<std::size_t>(k);
+      if (pr == pc) {
+        scatter_[at] = 9 * pr + 3 * (c % 3) + r % 3;
+        if (r != c) mirror_[at] = 9 * pr + 3 * (r % 3) + c % 3;
+      } else if (pr > pc) {
+        scatter_[at] = 9 * l_block(pr, pc) + 3 * (c % 3) + r % 3;
+      } else {
+        scatter_[at] = 9 * l_block(pc, pr) + 3 * (r % 3) + c % 3;
+      }
+    }
+  blocks_.assign(static_cast<std::size_t>(nodes_ + l_blocks), Mat3::Zero());
+  work_.resize(n_);
 }
 
 bool SparseLdlt::factorize(const SparseMatrix& a) {
-  if (factor_ == nullptr) throw std::logic_error("SparseLdlt::factorize before analyse");
+  if (column_start_.empty()) throw std::logic_error("SparseLdlt::factorize before analyse");
   if (a.rows() != n_ || a.cols() != n_) throw std::invalid_argument("SparseLdlt::factorize: size differs from the analysed matrix");
   if (!a.isCompressed() || a.nonZeros() != static_cast<Eigen::Index>(a_row_.size()) ||
       !std::equal(a_start_.begin(), a_start_.end(), a.outerIndexPtr()) ||
       !std::equal(a_row_.begin(), a_row_.end(), a.innerIndexPtr()))
     throw std::invalid_argument("SparseLdlt::factorize: pattern differs from the analysed matrix");
   factorized_ = false;
+  for (Mat3& b : blocks_) b.setZero();
+  double* out = blocks_.empty() ? nullptr : blocks_.front().data();
   const double* value = a.valuePtr();
-  for (std::size_t k = 0; k < permuted_value_.size(); ++k) permuted_value_[k] = value[value_of_[k]];
-  cholmod_sparse c = view_upper(n_, permuted_start_, permuted_row_, permuted_value_);
-  // A zero pivot is a warning for CHOLMOD (status CHOLMOD_NOT_POSDEF,
-  // factor->minor < n), not a failure.
-  if (!cholmod_factorize(&c, factor_, common_) && common_->status < CHOLMOD_OK) fail("factorisation", *common_);
-  if (factor_->minor != factor_->n) return false;
-  // inverse_submatrix relies on CHOLMOD's layout of a simplicial LDL^T factor:
-  // D_j is the first entry of column j, the rest of the column lies below it.
-  if (factor_->is_super || factor_->is_ll || factor_->xtype != CHOLMOD_REAL)
-    throw std::logic_error("SparseLdlt: expected a real simplicial LDL^T factor");
-  // CHOLMOD's LDL^T stops only at a zero pivot and happily factors an
-  // indefinite matrix; positive definite means every D_j > 0.
-  const int* lp = static_cast<const int*>(factor_->p);
-  const double* lx = static_cast<const double*>(factor_->x);
-  for (int j = 0; j < n_; ++j)
-    if (!(lx[lp[j]] > 0.0) || !std::isfinite(lx[lp[j]])) return false;
+  for (std::size_t k = 0; k < scatter_.size(); ++k) {
+    if (scatter_[k] < 0) continue;
+    out[scatter_[k]] = value[k];
+    if (mirror_[k] >= 0) out[mirror_[k]] = value[k];
+  }
+
+  for (int j = 0; j < nodes_; ++j) {
+    // The diagonal block is complete: every update from an earlier column
+    // is in. A is positive definite exactly when every one of them is.
+    Mat3& d = blocks_[static_cast<std::size_t>(j)];
+    if (!d.allFinite()) return false;
+    const Eigen::LLT<Mat3> llt(d);
+    if (llt.info() != Eigen::Success) return false;
+    d = llt.matrixL();  // C_j, lower triangular
+    const auto c = d.triangularView<Eigen::Lower>();
+    const int first = column_start_[static_cast<std::size_t>(j)], last = column_start_[static_cast<std::size_t>(j) + 1];
+    for (int b = first; b < last; ++b) {
+      Mat3& l = blocks_[static_cast<std::size_t>(nodes_ + b)];
+      l = c.solve(l.transpose()).transpose();  // L_ij = S_ij C_j^-T
+    }
+    for (int u = update_start_[static_cast<std::size_t>(j)]; u < update_start_[static_cast<std::size_t>(j) + 1]; ++u) {
+      const Update& up = updates_[static_cast<std::size_t>(u)];
+      blocks_[static_cast<std::size_t>(up.target)].noalias() -=
+          blocks_[static_cast<std::size_t>(up.l)] * blocks_[static_cast<std::size_t>(up.s)].transpose();
+    }
+  }
   factorized_ = true;
   return true;
 }
@@ -181,13 +210,26 @@ void SparseLdlt::require_factor() const {
 void SparseLdlt::solve(const VecX& b, VecX& x) {
   require_factor();
   if (b.size() != n_) throw std::invalid_argument("SparseLdlt::solve: right-hand side has the wrong size");
-  for (int k = 0; k < n_; ++k) permuted_b_[k] = b[pivot_dof_[static_cast<std::size_t>(k)]];
-  cholmod_dense view_b = view(permuted_b_);
-  if (!cholmod_solve2(CHOLMOD_A, factor_, &view_b, nullptr, &solution_, nullptr, &work_y_, &work_e_, common_))
-    fail("solve", *common_);
-  const double* y = static_cast<const double*>(solution_->x);
+  VecX& y = work_;
+  for (int k = 0; k < nodes_; ++k) y.segment<3>(3 * k) = b.segment<3>(3 * node_at_[static_cast<std::size_t>(k)]);
+  // C y = P b, column by column (C: L with the C_j on its diagonal).
+  for (int j = 0; j < nodes_; ++j) {
+    blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().solveInPlace(y.segment<3>(3 * j));
+    const Vec3 yj = y.segment<3>(3 * j);
+    for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
+      y.segment<3>(3 * block_row_[static_cast<std::size_t>(k)]) -= blocks_[static_cast<std::size_t>(nodes_ + k)] * yj;
+  }
+  // C^T z = y, from the last node up (each needs only the nodes after it).
+  for (int j = nodes_ - 1; j >= 0; --j) {
+    Vec3 z = y.segment<3>(3 * j);
+    for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
+      z.noalias() -= blocks_[static_cast<std::size_t>(nodes_ + k)].transpose() *
+                     y.segment<3>(3 * block_row_[static_cast<std::size_t>(k)]);
+    blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().transpose().solveInPlace(z);
+    y.segment<3>(3 * j) = z;
+  }
   x.resize(n_);
-  for (int k = 0; k < n_; ++k) x[pivot_dof_[static_cast<std::size_t>(k)]] = y[k];
+  for (int k = 0; k < nodes_; ++k) x.segment<3>(3 * node_at_[static_cast<std::size_t>(k)]) = y.segment<3>(3 * k);
 }
 
 void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd& out) {
@@ -198,15 +240,14 @@ void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd
   for (int d : dofs)
     if (d < 0 || d >= n_) throw std::invalid_argument("SparseLdlt::inverse_submatrix: dof " + std::to_string(d) + " out of range");
 
-  const int* lp = static_cast<const int*>(factor_->p);
-  const int* li = static_cast<const int*>(factor_->i);
-  const int* lnz = static_cast<const int*>(factor_->nz);
-  const double* lx = static_cast<const double*>(factor_->x);
-  const auto pos = [&](int k) { return position_[static_cast<std::size_t>(dofs[static_cast<std::size_t>(k)])]; };
-
+  // A dof's row in pivot order: its node's position, then its place in the node.
+  const auto pos = [&](int k) {
+    const int d = dofs[static_cast<std::size_t>(k)];
+    return 3 * position_[static_cast<std::size_t>(d / 3)] + d % 3;
+  };
   order_.resize(static_cast<std::size_t>(q));
   for (int k = 0; k < q; ++k) order_[static_cast<std::size_t>(k)] = k;
-  // Pivot positions are distinct for distinct dofs, so this order is unique.
+  // Pivot rows are distinct for distinct dofs, so this order is unique.
   std::sort(order_.begin(), order_.end(), [&](int a, int b) { return pos(a) < pos(b); });
   for (int k = 1; k < q; ++k)
     if (pos(order_[static_cast<std::size_t>(k)]) == pos(order_[static_cast<std::size_t>(k - 1)]))
@@ -214,27 +255,30 @@ void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd
 
   block_.resize(static_cast<std::size_t>(n_) * kBlock);
   double* y = block_.data();
+  const auto rows_of = [&](int node) { return RowsMap(y + static_cast<std::ptrdiff_t>(3 * node) * kBlock); };
   for (int first = 0; first < q; first += kBlock) {
     const int width = std::min(kBlock, q - first);
-    const int start = pos(order_[static_cast<std::size_t>(first)]);
-    std::fill(y + static_cast<std::ptrdiff_t>(start) * kBlock, y + static_cast<std::ptrdiff_t>(n_) * kBlock, 0.0);
+    const int start = pos(order_[static_cast<std::size_t>(first)]) / 3;  // the first node solved
+    std::fill(y + static_cast<std::ptrdiff_t>(3 * start) * kBlock, y + static_cast<std::ptrdiff_t>(n_) * kBlock, 0.0);
     for (int c = 0; c < width; ++c) y[static_cast<std::ptrdiff_t>(pos(order_[static_cast<std::size_t>(first + c)])) * kBlock + c] = 1.0;
 
-    // L Y = E on rows start..n-1 (column-oriented: each finished row of Y
-    // updates the rows below it in L's column).
-    for (int j = start; j < n_; ++j) {
-      const Row yj = Row::Map(y + static_cast<std::ptrdiff_t>(j) * kBlock);
-      if ((yj == 0.0).all()) continue;  // rows outside every column's reach
-      for (int p = lp[j] + 1; p < lp[j] + lnz[j]; ++p)
-        Row::Map(y + static_cast<std::ptrdiff_t>(li[p]) * kBlock) -= lx[p] * yj;
+    // C Y = E on nodes start..end (column-oriented: each finished node
+    // updates the nodes below it in L's column).
+    for (int j = start; j < nodes_; ++j) {
+      RowsMap yj = rows_of(j);
+      if ((yj.array() == 0.0).all()) continue;  // nodes outside every column's reach
+      blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().solveInPlace(yj);
+      for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
+        rows_of(block_row_[static_cast<std::size_t>(k)]).noalias() -= blocks_[static_cast<std::size_t>(nodes_ + k)] * yj;
     }
-    // D L^T Z = Y from row n-1 up to row start (row-oriented: each row needs
-    // only the rows below it, all at or after start).
-    for (int j = n_ - 1; j >= start; --j) {
-      const double* row = y + static_cast<std::ptrdiff_t>(j) * kBlock;
-      Row z = Row::Map(row) / lx[lp[j]];
-      for (int p = lp[j] + 1; p < lp[j] + lnz[j]; ++p) z -= lx[p] * Row::Map(y + static_cast<std::ptrdiff_t>(li[p]) * kBlock);
-      Row::Map(y + static_cast<std::ptrdiff_t>(j) * kBlock) = z;
+    // C^T Z = Y from the last node up to node start (each needs only the
+    // nodes after it, all at or after start).
+    for (int j = nodes_ - 1; j >= start; --j) {
+      Rows z = rows_of(j);
+      for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
+        z.noalias() -= blocks_[static_cast<std::size_t>(nodes_ + k)].transpose() * rows_of(block_row_[static_cast<std::size_t>(k)]);
+      blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().transpose().solveInPlace(z);
+      rows_of(j) = z;
     }
     // Entries of these columns with every requested dof at or after them in
     // pivot order; within the block only the lower triangle, so that each

@@ -1,26 +1,25 @@
-// Sparse symmetric positive definite solves with CHOLMOD's simplicial LDL^T
-// factorisation, P A P^T = L D L^T, and the one thing Eigen's CHOLMOD wrapper
-// cannot give: selected entries of A^-1 (the contact Delassus operator needs
-// the dense block of A^-1 on the contact dofs, nothing else). The wrapper keeps
-// the factor and every workspace between steps, so a step allocates nothing
-// large.
+// Sparse symmetric positive definite solves with a block Cholesky
+// factorisation over the nodes, P A P^T = C C^T with C lower triangular in
+// 3x3 blocks (its diagonal blocks the Cholesky factors of the pivot blocks),
+// and the one thing a library solver does not give: selected entries of A^-1 (the contact
+// Delassus operator needs the dense block of A^-1 on the contact dofs,
+// nothing else). The class keeps the factor and every workspace between
+// steps, so a step allocates nothing large.
 //
-// The analysis and factorisation use the settings of
-// Eigen::CholmodDecomposition (its automatic mode) except that the factor is
-// always simplicial: the selected inverse reads L column by column.
+// Why blocks. Every matrix here is made of dense 3x3 blocks, one per pair
+// of nodes that a spring, a hex element or the drag couples. CHOLMOD's
+// simplicial LDL^T handled them entry by entry through index arrays (one
+// factorisation of the crawling worm's A, 300 dofs, 102,650 flops: 67 us,
+// a third of a physics step), and its supernodal one, whose supernodes
+// are tiny here, took 3.7x longer with BLAS. On the nodes the same
+// elimination is about 1,800 fixed-size 3x3 products: docs/performance.md,
+// "A block factorisation".
 //
-// The permutation is this class's, not CHOLMOD's: analyse() lets CHOLMOD
-// choose P on A, then keeps the upper triangle of P A P^T with a map from
-// each of its entries to A's, and has CHOLMOD analyse that matrix in its
-// natural order. factorize() then only gathers A's values through the map;
-// given A with P inside its factor, CHOLMOD would build the permuted
-// transpose itself on every factorisation (5 % of a worm's step, measured
-// with perf). The factor, and every solve, are the same to the bit: the same
-// numbers in the same elimination order, the permutations being copies. For the
-// worm with 4 nodes a ring (25 to 200 rings) CHOLMOD's automatic choice is
-// simplicial anyway, so those solves are the ones Eigen's wrapper made; only
-// the largest bodies (e.g. 200 rings of 8 nodes, flops / nnz(L) = 43 against
-// CHOLMOD's switch at 40) would have been factored supernodally.
+// P is a node permutation: CHOLMOD's fill-reducing ordering (AMD,
+// postordered) of the node graph; the dofs of a node stay together and in
+// order. For the worm the factor then has no fill at all. analyse() finds
+// the factor's block pattern and the list of block updates once;
+// factorize() only scatters A's values and runs the list.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,26 +27,18 @@
 
 #include "physics/types.hpp"
 
-struct cholmod_common_struct;
-struct cholmod_factor_struct;
-struct cholmod_dense_struct;
-
 namespace lockworm::physics {
 
 class SparseLdlt {
  public:
-  SparseLdlt();
-  ~SparseLdlt();
-  SparseLdlt(const SparseLdlt&) = delete;
-  SparseLdlt& operator=(const SparseLdlt&) = delete;
-
   // Fill-reducing ordering and symbolic factorisation of the pattern of a
   // (only its lower triangle is read; a may store both). Throws
-  // std::runtime_error when CHOLMOD fails.
+  // std::invalid_argument when a is not square or its size is not a whole
+  // number of 3-dof nodes, std::runtime_error when CHOLMOD's ordering fails.
   void analyse(const SparseMatrix& a);
   // Numeric factorisation of a, which must have the analysed pattern. Returns
-  // false when a is not positive definite (some D_j <= 0, or not finite); the
-  // factor is then unusable.
+  // false when a is not positive definite (a pivot block without a Cholesky
+  // factor, or not finite); the factor is then unusable.
   bool factorize(const SparseMatrix& a);
 
   int size() const { return n_; }
@@ -58,13 +49,13 @@ class SparseLdlt {
   // out = A^-1 restricted to rows and columns `dofs` (distinct indices), as a
   // dense |dofs| x |dofs| matrix in the order given. Exactly symmetric.
   //
-  // Column c of A^-1 is P^T L^-T D^-1 L^-1 P e_c. In CHOLMOD's elimination
-  // order every parent comes after its children, so the rows at or after
-  // c's pivot position k form a set closed under the backward solve: they
-  // need only y = L^-1 e_k (zero before k) and each other. Taking the
-  // requested dofs in pivot order, the column of the one at position k is
-  // therefore solved on rows k..n-1 only and supplies the entries with every
-  // requested dof at or after k; symmetry gives the rest. On a long body (the
+  // Column c of A^-1 is P^T C^-T C^-1 P e_c. In the elimination order
+  // every parent comes after its children, so the nodes at or after c's
+  // pivot position k form a set closed under the backward solve: they need
+  // only y = C^-1 e_c (zero before k) and each other. Taking the requested
+  // dofs in pivot order, the column of one at node position k is therefore
+  // solved on nodes k..end only and supplies the entries with every
+  // requested dof at or after it; symmetry gives the rest. On a long body (the
   // elimination tree is nearly a path) that halves the work of full solves
   // and never forms the dofs x |dofs| matrix A^-1 J^T.
   void inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd& out);
@@ -72,26 +63,37 @@ class SparseLdlt {
  private:
   void require_factor() const;
 
-  cholmod_common_struct* common_ = nullptr;
-  cholmod_factor_struct* factor_ = nullptr;  // of P A P^T, in its natural order
+  // One block update of the elimination: blocks_[target] -= blocks_[l] *
+  // blocks_[s]^T, l and s two finished blocks of one column.
+  struct Update {
+    int target, l, s;
+  };
+
   bool factorized_ = false;
-  int n_ = 0;
-  std::vector<int> pivot_dof_;  // P: the dof at each pivot position
-  std::vector<int> position_;   // pivot position of each dof (P's inverse)
-  // triu(P A P^T) in compressed columns, and for each of its
-  // entries the index of the same entry in the analysed A's values.
-  std::vector<int> permuted_start_;
-  std::vector<int> permuted_row_;
-  std::vector<double> permuted_value_;
-  std::vector<int> value_of_;
+  int n_ = 0;                       // dofs
+  int nodes_ = 0;                   // n_ / 3
+  std::vector<int> node_at_;        // P: the node at each pivot position
+  std::vector<int> position_;       // pivot position of each node (P's inverse)
+  // blocks_[0, nodes_): C's diagonal blocks by pivot position (A's while it
+  // is being factored); then its blocks below the diagonal, column by
+  // column (rows ascending): column j's
+  // are blocks_[nodes_ + column_start_[j], nodes_ + column_start_[j + 1]),
+  // in block rows block_row_[...].
+  std::vector<Mat3> blocks_;
+  std::vector<int> column_start_;
+  std::vector<int> block_row_;
+  std::vector<int> update_start_;   // per column: its updates in updates_
+  std::vector<Update> updates_;
+  // For each stored entry of the analysed A: where its value goes in
+  // blocks_ (as doubles), and for an off-diagonal entry of a diagonal block
+  // where its mirror image goes; -1 for none (an entry above A's diagonal,
+  // or an entry on it).
+  std::vector<int> scatter_;
+  std::vector<int> mirror_;
   // The analysed A's pattern, which factorize() requires.
   std::vector<int> a_start_;
   std::vector<int> a_row_;
-  VecX permuted_b_;
-  // cholmod_solve2 reuses these between calls instead of allocating.
-  cholmod_dense_struct* solution_ = nullptr;
-  cholmod_dense_struct* work_y_ = nullptr;
-  cholmod_dense_struct* work_e_ = nullptr;
+  VecX work_;  // solve: the right-hand side in pivot order
   // inverse_submatrix: a block of right-hand sides, row-major so that the
   // values of one row sit together, and the pivot order of the dofs.
   std::vector<double> block_;

@@ -660,27 +660,19 @@ TEST(SparseLdlt, InverseSubmatrixAndSolveMatchDenseInverse) {
   EXPECT_THROW(ldlt.solve(b, x), std::logic_error);
 }
 
-// SparseLdlt permutes A itself and has CHOLMOD factor P A P^T in its natural
-// order; the factor and the solve must still be CHOLMOD's own, given A and
-// left to choose and apply P: Eigen's wrapper, whose automatic mode is the
-// same simplicial LDL^T at this size, to the bit.
-TEST(SparseLdlt, SolveIsCholmodsOwnToTheBit) {
+// The factorisation reads A's lower triangle only, takes new values on the
+// analysed pattern without a new analysis, and refuses another pattern;
+// its solves match a long-double dense one. Cholesky of a different
+// order than CHOLMOD's entrywise LDL^T: the two agree to the conditioning
+// of A (rigid modes at the masses, five to six orders below the
+// stiffness), not to the bit.
+TEST(SparseLdlt, LowerTriangleNewValuesAndAnotherPattern) {
   const ContactScene cs = crawling_worm();
   const int dofs = static_cast<int>(cs.a.rows());
-  Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> reference;
-  reference.compute(cs.a);
-  ASSERT_EQ(reference.info(), Eigen::Success);
-  SparseLdlt ldlt;
-  ldlt.analyse(cs.a);
-  ASSERT_TRUE(ldlt.factorize(cs.a));
   const VecX b = VecX::LinSpaced(dofs, -1.0, 2.0).cwiseProduct(cs.model->mass());
+  SparseLdlt ldlt;
   VecX x;
-  ldlt.solve(b, x);
-  const VecX x_ref = reference.solve(b);
-  EXPECT_TRUE(x == x_ref) << "largest difference " << (x - x_ref).cwiseAbs().maxCoeff();
 
-  // Stored as its lower triangle only, with a heavier diagonal; then new
-  // values on that pattern, factored without a new analysis.
   SparseMatrix lower = cs.a.triangularView<Eigen::Lower>();
   for (int d = 0; d < dofs; ++d) lower.coeffRef(d, d) *= 1.5;
   ldlt.analyse(lower);
@@ -688,16 +680,50 @@ TEST(SparseLdlt, SolveIsCholmodsOwnToTheBit) {
     SparseMatrix a = lower;
     for (int d = 0; d < dofs; ++d) a.coeffRef(d, d) *= scale;
     ASSERT_TRUE(ldlt.factorize(a));
-    reference.compute(a);
     ldlt.solve(b, x);
-    EXPECT_TRUE(x == reference.solve(b)) << "diagonal scale " << scale;
+    const SparseMatrix full = a.selfadjointView<Eigen::Lower>();
+    EXPECT_LT(max_relative(x, dense_inverse(full) * b), 1e-10) << "diagonal scale " << scale;
+    // And the library's own solver, to the same conditioning.
+    Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> cholmod(a);
+    ASSERT_EQ(cholmod.info(), Eigen::Success);
+    EXPECT_LT(max_relative(x, cholmod.solve(b)), 1e-10) << "diagonal scale " << scale;
   }
 
   // A matrix with another pattern is refused, not factored.
   SparseMatrix other = cs.a;
   other.coeffRef(dofs - 1, 0) = 1e-12;
   other.makeCompressed();
+  ldlt.analyse(cs.a);
   EXPECT_THROW(ldlt.factorize(other), std::invalid_argument);
+  // The factorisation works on nodes: a size that is not a whole number of
+  // them is refused.
+  SparseMatrix odd(4, 4);
+  odd.setIdentity();
+  odd.makeCompressed();
+  EXPECT_THROW(ldlt.analyse(odd), std::invalid_argument);
+}
+
+// A node coupled to nothing has only a diagonal mass block: the factor
+// fills the rest of its block with zeros and solves it to round-off (its
+// Cholesky factor holds square roots of the masses).
+TEST(SparseLdlt, LoneNodesWithDiagonalBlocks) {
+  SparseMatrix a(6, 6);
+  const double mass[] = {2.0, 4.0, 8.0, 0.5, 0.25, 1.0};
+  for (int d = 0; d < 6; ++d) a.insert(d, d) = mass[d];
+  a.makeCompressed();
+  SparseLdlt ldlt;
+  ldlt.analyse(a);
+  ASSERT_TRUE(ldlt.factorize(a));
+  VecX x;
+  ldlt.solve(VecX::Ones(6), x);
+  for (int d = 0; d < 6; ++d) EXPECT_DOUBLE_EQ(x[d], 1.0 / mass[d]);
+  Eigen::MatrixXd sub;
+  ldlt.inverse_submatrix({5, 0, 3}, sub);
+  EXPECT_DOUBLE_EQ(sub(0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(sub(1, 1), 0.5);
+  EXPECT_DOUBLE_EQ(sub(2, 2), 2.0);
+  EXPECT_EQ(sub(0, 1), 0.0);
+  EXPECT_EQ(sub(0, 2), 0.0);
 }
 
 }  // namespace
