@@ -4,8 +4,6 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <cmath>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
