@@ -2,8 +2,8 @@
 
 #include <cholmod.h>
 
-#include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +22,47 @@ static_assert(sizeof(Mat3) == 9 * sizeof(double));
 // One node's three rows of that block, held in registers.
 using Rows = Eigen::Matrix<double, 3, kBlock, Eigen::RowMajor>;
 using RowsMap = Eigen::Map<Rows>;
+
+// The 3x3 kernels of the elimination, written out. A factored pivot block
+// holds C_j's entries below its diagonal and the reciprocals of its
+// diagonal entries on it, so that every triangular solve multiplies where a
+// library's would divide (Eigen's general triangular solve was a third of
+// the factorisation's time on the worm: docs/performance.md).
+
+// In place: the lower triangle of the symmetric d becomes C_j (d = C_j C_j^T)
+// with reciprocal diagonal. False when d is not positive definite (NaN
+// fails every comparison, so it is refused too) or so near singular that
+// a reciprocal overflows.
+bool factor_pivot(Mat3& d) {
+  if (!(d(0, 0) > 0.0)) return false;
+  const double r0 = 1.0 / std::sqrt(d(0, 0));
+  const double c10 = d(1, 0) * r0, c20 = d(2, 0) * r0;
+  const double e1 = d(1, 1) - c10 * c10;
+  if (!(e1 > 0.0)) return false;
+  const double r1 = 1.0 / std::sqrt(e1);
+  const double c21 = (d(2, 1) - c20 * c10) * r1;
+  const double e2 = d(2, 2) - c20 * c20 - c21 * c21;
+  if (!(e2 > 0.0)) return false;
+  const double r2 = 1.0 / std::sqrt(e2);
+  d << r0, 0.0, 0.0, c10, r1, 0.0, c20, c21, r2;
+  return d.allFinite();  // a pivot so small that its reciprocal overflows
+}
+
+// Columns of x (3 rows each) become C^-1 x: forward substitution.
+template <class X>
+void solve_lower(const Mat3& c, X&& x) {
+  x.row(0) *= c(0, 0);
+  x.row(1) = (x.row(1) - c(1, 0) * x.row(0)) * c(1, 1);
+  x.row(2) = (x.row(2) - c(2, 0) * x.row(0) - c(2, 1) * x.row(1)) * c(2, 2);
+}
+
+// Columns of x become C^-T x: backward substitution.
+template <class X>
+void solve_upper(const Mat3& c, X&& x) {
+  x.row(2) *= c(2, 2);
+  x.row(1) = (x.row(1) - c(2, 1) * x.row(2)) * c(1, 1);
+  x.row(0) = (x.row(0) - c(1, 0) * x.row(1) - c(2, 0) * x.row(2)) * c(0, 0);
+}
 
 // CHOLMOD's fill-reducing ordering (AMD, postordered: every node's parent in
 // the elimination tree comes after it) of a symmetric pattern given by its
@@ -181,15 +222,15 @@ bool SparseLdlt::factorize(const SparseMatrix& a) {
     // The diagonal block is complete: every update from an earlier column
     // is in. A is positive definite exactly when every one of them is.
     Mat3& d = blocks_[static_cast<std::size_t>(j)];
-    if (!d.allFinite()) return false;
-    const Eigen::LLT<Mat3> llt(d);
-    if (llt.info() != Eigen::Success) return false;
-    d = llt.matrixL();  // C_j, lower triangular
-    const auto c = d.triangularView<Eigen::Lower>();
+    if (!d.allFinite() || !factor_pivot(d)) return false;
     const int first = column_start_[static_cast<std::size_t>(j)], last = column_start_[static_cast<std::size_t>(j) + 1];
     for (int b = first; b < last; ++b) {
+      // L_ij = S_ij C_j^-T: each row of S_ij solved against C_j, the
+      // three rows together column by column.
       Mat3& l = blocks_[static_cast<std::size_t>(nodes_ + b)];
-      l = c.solve(l.transpose()).transpose();  // L_ij = S_ij C_j^-T
+      l.col(0) *= d(0, 0);
+      l.col(1) = (l.col(1) - d(1, 0) * l.col(0)) * d(1, 1);
+      l.col(2) = (l.col(2) - d(2, 0) * l.col(0) - d(2, 1) * l.col(1)) * d(2, 2);
     }
     for (int u = update_start_[static_cast<std::size_t>(j)]; u < update_start_[static_cast<std::size_t>(j) + 1]; ++u) {
       const Update& up = updates_[static_cast<std::size_t>(u)];
@@ -212,7 +253,7 @@ void SparseLdlt::solve(const VecX& b, VecX& x) {
   for (int k = 0; k < nodes_; ++k) y.segment<3>(3 * k) = b.segment<3>(3 * node_at_[static_cast<std::size_t>(k)]);
   // C y = P b, column by column (C: L with the C_j on its diagonal).
   for (int j = 0; j < nodes_; ++j) {
-    blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().solveInPlace(y.segment<3>(3 * j));
+    solve_lower(blocks_[static_cast<std::size_t>(j)], y.segment<3>(3 * j));
     const Vec3 yj = y.segment<3>(3 * j);
     for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
       y.segment<3>(3 * block_row_[static_cast<std::size_t>(k)]) -= blocks_[static_cast<std::size_t>(nodes_ + k)] * yj;
@@ -223,7 +264,7 @@ void SparseLdlt::solve(const VecX& b, VecX& x) {
     for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
       z.noalias() -= blocks_[static_cast<std::size_t>(nodes_ + k)].transpose() *
                      y.segment<3>(3 * block_row_[static_cast<std::size_t>(k)]);
-    blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().transpose().solveInPlace(z);
+    solve_upper(blocks_[static_cast<std::size_t>(j)], z);
     y.segment<3>(3 * j) = z;
   }
   x.resize(n_);
@@ -265,7 +306,7 @@ void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd
     for (int j = start; j < nodes_; ++j) {
       RowsMap yj = rows_of(j);
       if ((yj.array() == 0.0).all()) continue;  // nodes outside every column's reach
-      blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().solveInPlace(yj);
+      solve_lower(blocks_[static_cast<std::size_t>(j)], yj);
       for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
         rows_of(block_row_[static_cast<std::size_t>(k)]).noalias() -= blocks_[static_cast<std::size_t>(nodes_ + k)] * yj;
     }
@@ -275,7 +316,7 @@ void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd
       Rows z = rows_of(j);
       for (int k = column_start_[static_cast<std::size_t>(j)]; k < column_start_[static_cast<std::size_t>(j) + 1]; ++k)
         z.noalias() -= blocks_[static_cast<std::size_t>(nodes_ + k)].transpose() * rows_of(block_row_[static_cast<std::size_t>(k)]);
-      blocks_[static_cast<std::size_t>(j)].triangularView<Eigen::Lower>().transpose().solveInPlace(z);
+      solve_upper(blocks_[static_cast<std::size_t>(j)], z);
       rows_of(j) = z;
     }
     // Entries of these columns with every requested dof at or after them in

@@ -75,7 +75,8 @@ class SparseLdlt {
   std::vector<int> node_at_;        // P: the node at each pivot position
   std::vector<int> position_;       // pivot position of each node (P's inverse)
   // blocks_[0, nodes_): C's diagonal blocks by pivot position (A's while it
-  // is being factored); then its blocks below the diagonal, column by
+  // is being factored), each with the reciprocals of its diagonal entries
+  // in place of them; then its blocks below the diagonal, column by
   // column (rows ascending): column j's
   // are blocks_[nodes_ + column_start_[j], nodes_ + column_start_[j + 1]),
   // in block rows block_row_[...].
