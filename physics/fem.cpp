@@ -88,14 +88,19 @@ bool newton_polar(const Mat3& F, Mat3& R) {
   Mat3 X = F;
   double step = 1.0;
   for (int it = 0; it < 30; ++it) {
-    const Mat3 cof = cofactor(X);
+    const Mat3 cof = cofactor(X);  // X^-T = cof / det
     const double det = X.col(0).dot(cof.col(0));
     if (!(det > 0.0)) return false;
-    const Mat3 inv_t = cof / det;
     // Frobenius scaling speeds up the first steps; it must be switched off
-    // near convergence or it spoils the quadratic rate.
-    const double zeta = step > 1e-2 ? std::sqrt(std::sqrt(inv_t.squaredNorm() / X.squaredNorm())) : 1.0;
-    const Mat3 next = 0.5 * (zeta * X + inv_t / zeta);
+    // near convergence or it spoils the quadratic rate. The step is
+    // next = a X + b cof: two divisions, not one per entry.
+    double a = 0.5, b = 0.5 / det;
+    if (step > 1e-2) {
+      const double zeta = std::sqrt(std::sqrt(cof.squaredNorm() / (det * det * X.squaredNorm())));
+      a = 0.5 * zeta;
+      b = 0.5 / (zeta * det);
+    }
+    const Mat3 next = a * X + b * cof;
     step = (next - X).norm();
     X = next;
     // The rate is quadratic: the error left in next is about step^2 / 2,
