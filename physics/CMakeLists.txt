@@ -8,7 +8,7 @@ add_library(lockworm_physics STATIC
   fem.cpp
   contact.cpp
   contact_operator.cpp
-  sparse_ldlt.cpp
+  block_cholesky.cpp
   forces.cpp
   model.cpp
   integrator.cpp

@@ -58,7 +58,7 @@ bool distinct_nodes(const std::vector<ContactPoint>& points, ContactOperatorWork
 
 }  // namespace
 
-void delassus_operator(SparseLdlt& a, const std::vector<ContactPoint>& points, ContactOperatorWork& work,
+void delassus_operator(BlockCholesky& a, const std::vector<ContactPoint>& points, ContactOperatorWork& work,
                        Eigen::MatrixXd& w) {
   const std::size_t m = points.size();
   // inverse_submatrix takes each dof once: with shared nodes, the block of
@@ -111,7 +111,7 @@ void delassus_operator(const VecX& diagonal, const std::vector<ContactPoint>& po
   }
 }
 
-void add_contact_response(SparseLdlt& a, const std::vector<ContactPoint>& points, const VecX& impulse,
+void add_contact_response(BlockCholesky& a, const std::vector<ContactPoint>& points, const VecX& impulse,
                           ContactOperatorWork& work, VecX& dv) {
   check_impulse(points, impulse);
   work.rhs.setZero(a.size());

@@ -7,7 +7,7 @@
 // (node, frame) per point; a sparse matrix would only add indexing. Then
 //   W_ab = F_a (A^-1)_(node a, node b) F_b^T,
 // so W needs exactly the dense block of A^-1 on the contact nodes, which the
-// sparse factor supplies directly (SparseLdlt::inverse_submatrix), and J^T p
+// sparse factor supplies directly (BlockCholesky::inverse_submatrix), and J^T p
 // is F_a^T p_a scattered on node a's dofs.
 #pragma once
 
@@ -16,7 +16,7 @@
 
 #include "physics/contact.hpp"
 #include "physics/model.hpp"
-#include "physics/sparse_ldlt.hpp"
+#include "physics/block_cholesky.hpp"
 
 namespace lockworm::physics {
 
@@ -42,13 +42,13 @@ struct ContactOperatorWork {
 
 // W for A given by its factorisation. Exactly symmetric. Points may share a
 // node (then their blocks couple through that node's block of A^-1).
-void delassus_operator(SparseLdlt& a, const std::vector<ContactPoint>& points, ContactOperatorWork& work,
+void delassus_operator(BlockCholesky& a, const std::vector<ContactPoint>& points, ContactOperatorWork& work,
                        Eigen::MatrixXd& w);
 // W for a diagonal A (symplectic Euler: A = M, per dof): block diagonal per node.
 void delassus_operator(const VecX& diagonal, const std::vector<ContactPoint>& points, Eigen::MatrixXd& w);
 
 // dv += A^-1 J^T p, p in the contact frames (3m, blocks ordered as points).
-void add_contact_response(SparseLdlt& a, const std::vector<ContactPoint>& points, const VecX& impulse,
+void add_contact_response(BlockCholesky& a, const std::vector<ContactPoint>& points, const VecX& impulse,
                           ContactOperatorWork& work, VecX& dv);
 void add_contact_response(const VecX& diagonal, const std::vector<ContactPoint>& points, const VecX& impulse,
                           VecX& dv);

@@ -13,7 +13,7 @@
 #include "physics/contact_operator.hpp"
 #include "physics/forces.hpp"
 #include "physics/obstacles.hpp"
-#include "physics/sparse_ldlt.hpp"
+#include "physics/block_cholesky.hpp"
 
 namespace lockworm::physics {
 
@@ -30,7 +30,7 @@ namespace {
 // stiffness entry, as in the triplets, so each stored value and each K v
 // entry is summed from the same numbers in the same order: A is the same to
 // the bit. With lower_only, A holds only its lower triangle (row >= col),
-// all that the sparse LDL^T reads of a symmetric matrix: half the values to
+// all that the block Cholesky reads of a symmetric matrix: half the values to
 // add, and each stored one the same as in the full A.
 //
 // Every Jacobian block is a dense 3x3 block of nodes (a, b), so in A's
@@ -219,7 +219,7 @@ struct Stepper::Workspace {
   SparseMatrix matrix;
   // Free motion (implicit-euler-cholmod), and the contact operator of both
   // implicit integrators.
-  SparseLdlt ldlt;
+  BlockCholesky factor;
   bool analysed = false;
   // Jacobi-preconditioned CG needs thousands of iterations here: the rigid
   // modes of a micrograms-light worm sit at M, five to six orders below the
@@ -357,10 +357,10 @@ void Stepper::step(State& s) {
   auto factor = [&] {
     if (factored) return;
     if (!w.analysed) {
-      w.ldlt.analyse(w.matrix);
+      w.factor.analyse(w.matrix);
       w.analysed = true;
     }
-    if (!w.ldlt.factorize(w.matrix))
+    if (!w.factor.factorize(w.matrix))
       throw DivergenceError(s.step, s.time, -1,
                             "system matrix is not positive definite (its block Cholesky factorisation failed)");
     factored = true;
@@ -384,7 +384,7 @@ void Stepper::step(State& s) {
     w.rhs = dt * (w.forces.force - dt * w.kv);
     if (direct) {
       factor();
-      w.ldlt.solve(w.rhs, dv);
+      w.factor.solve(w.rhs, dv);
       s.linear_iterations = 0;
     } else {
       w.cg.setTolerance(p.cg_tolerance);
@@ -448,7 +448,7 @@ void Stepper::step(State& s) {
     // than a factorisation and were exact only to the CG tolerance.
     if (implicit) {
       factor();
-      delassus_operator(w.ldlt, contact.points, w.contact_work, contact.delassus);
+      delassus_operator(w.factor, contact.points, w.contact_work, contact.delassus);
     } else {
       delassus_operator(m.mass(), contact.points, contact.delassus);
     }
@@ -494,7 +494,7 @@ void Stepper::step(State& s) {
     nodes.reserve(static_cast<std::size_t>(mc));
     for (const ContactPoint& c : contact.points) nodes.push_back(c.node);
     if (implicit)
-      add_contact_response(w.ldlt, contact.points, impulse, w.contact_work, dv);
+      add_contact_response(w.factor, contact.points, impulse, w.contact_work, dv);
     else
       add_contact_response(m.mass(), contact.points, impulse, dv);
   } else {

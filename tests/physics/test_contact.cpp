@@ -20,7 +20,7 @@
 #include "physics/forces.hpp"
 #include "physics/integrator.hpp"
 #include "physics/sine_driver.hpp"
-#include "physics/sparse_ldlt.hpp"
+#include "physics/block_cholesky.hpp"
 
 namespace lockworm::physics {
 namespace {
@@ -581,16 +581,16 @@ TEST(ContactOperator, DelassusAndResponseMatchDenseReference) {
   const int dofs = static_cast<int>(cs.a.rows());
   ASSERT_GE(cs.points.size(), 4u) << "the worm should lie on the floor";
 
-  SparseLdlt ldlt;
-  ldlt.analyse(cs.a);
-  ASSERT_TRUE(ldlt.factorize(cs.a));
+  BlockCholesky chol;
+  chol.analyse(cs.a);
+  ASSERT_TRUE(chol.factorize(cs.a));
   ContactOperatorWork work;
   Eigen::MatrixXd w;
-  delassus_operator(ldlt, cs.points, work, w);
+  delassus_operator(chol, cs.points, work, w);
   const VecX p = test_impulses(cs.points.size());
   const VecX dv0 = VecX::LinSpaced(dofs, -1e-6, 1e-6);
   VecX dv = dv0;
-  add_contact_response(ldlt, cs.points, p, work, dv);
+  add_contact_response(chol, cs.points, p, work, dv);
 
   const Eigen::MatrixXd a_inv = dense_inverse(cs.a);
   const Eigen::MatrixXd j = dense_jacobian(cs.points, dofs);
@@ -620,12 +620,12 @@ TEST(ContactOperator, DiagonalMassMatchesDenseReference) {
   EXPECT_LT(max_relative(dv, dv_ref), 1e-14);
 }
 
-TEST(SparseLdlt, InverseSubmatrixAndSolveMatchDenseInverse) {
+TEST(BlockCholesky, InverseSubmatrixAndSolveMatchDenseInverse) {
   const ContactScene cs = crawling_worm();
   const int dofs = static_cast<int>(cs.a.rows());
-  SparseLdlt ldlt;
-  ldlt.analyse(cs.a);
-  ASSERT_TRUE(ldlt.factorize(cs.a));
+  BlockCholesky chol;
+  chol.analyse(cs.a);
+  ASSERT_TRUE(chol.factorize(cs.a));
   const Eigen::MatrixXd a_inv = dense_inverse(cs.a);
 
   // Any subset in any order, not a whole number of solve blocks.
@@ -635,7 +635,7 @@ TEST(SparseLdlt, InverseSubmatrixAndSolveMatchDenseInverse) {
   dofs_wanted.push_back(3);
   ASSERT_NE(dofs_wanted.size() % 4, 0u);
   Eigen::MatrixXd sub;
-  ldlt.inverse_submatrix(dofs_wanted, sub);
+  chol.inverse_submatrix(dofs_wanted, sub);
   const Eigen::Index q = static_cast<Eigen::Index>(dofs_wanted.size());
   Eigen::MatrixXd ref(q, q);
   for (Eigen::Index r = 0; r < q; ++r)
@@ -646,18 +646,18 @@ TEST(SparseLdlt, InverseSubmatrixAndSolveMatchDenseInverse) {
 
   const VecX b = VecX::LinSpaced(dofs, -1.0, 2.0).cwiseProduct(cs.model->mass());
   VecX x;
-  ldlt.solve(b, x);
+  chol.solve(b, x);
   EXPECT_LT(max_relative(x, a_inv * b), 1e-10);
 
-  EXPECT_THROW(ldlt.inverse_submatrix({0, 5, 0}, sub), std::invalid_argument);
-  EXPECT_THROW(ldlt.inverse_submatrix({dofs}, sub), std::invalid_argument);
-  ldlt.inverse_submatrix({}, sub);
+  EXPECT_THROW(chol.inverse_submatrix({0, 5, 0}, sub), std::invalid_argument);
+  EXPECT_THROW(chol.inverse_submatrix({dofs}, sub), std::invalid_argument);
+  chol.inverse_submatrix({}, sub);
   EXPECT_EQ(sub.size(), 0);
 
   // Not positive definite: reported, and the factor is not used.
   const SparseMatrix negative = -cs.a;
-  EXPECT_FALSE(ldlt.factorize(negative));
-  EXPECT_THROW(ldlt.solve(b, x), std::logic_error);
+  EXPECT_FALSE(chol.factorize(negative));
+  EXPECT_THROW(chol.solve(b, x), std::logic_error);
 }
 
 // The factorisation reads A's lower triangle only, takes new values on the
@@ -666,21 +666,21 @@ TEST(SparseLdlt, InverseSubmatrixAndSolveMatchDenseInverse) {
 // order than CHOLMOD's entrywise LDL^T: the two agree to the conditioning
 // of A (rigid modes at the masses, five to six orders below the
 // stiffness), not to the bit.
-TEST(SparseLdlt, LowerTriangleNewValuesAndAnotherPattern) {
+TEST(BlockCholesky, LowerTriangleNewValuesAndAnotherPattern) {
   const ContactScene cs = crawling_worm();
   const int dofs = static_cast<int>(cs.a.rows());
   const VecX b = VecX::LinSpaced(dofs, -1.0, 2.0).cwiseProduct(cs.model->mass());
-  SparseLdlt ldlt;
+  BlockCholesky chol;
   VecX x;
 
   SparseMatrix lower = cs.a.triangularView<Eigen::Lower>();
   for (int d = 0; d < dofs; ++d) lower.coeffRef(d, d) *= 1.5;
-  ldlt.analyse(lower);
+  chol.analyse(lower);
   for (const double scale : {1.0, 2.0}) {
     SparseMatrix a = lower;
     for (int d = 0; d < dofs; ++d) a.coeffRef(d, d) *= scale;
-    ASSERT_TRUE(ldlt.factorize(a));
-    ldlt.solve(b, x);
+    ASSERT_TRUE(chol.factorize(a));
+    chol.solve(b, x);
     const SparseMatrix full = a.selfadjointView<Eigen::Lower>();
     EXPECT_LT(max_relative(x, dense_inverse(full) * b), 1e-10) << "diagonal scale " << scale;
     // And the library's own solver, to the same conditioning.
@@ -693,32 +693,32 @@ TEST(SparseLdlt, LowerTriangleNewValuesAndAnotherPattern) {
   SparseMatrix other = cs.a;
   other.coeffRef(dofs - 1, 0) = 1e-12;
   other.makeCompressed();
-  ldlt.analyse(cs.a);
-  EXPECT_THROW(ldlt.factorize(other), std::invalid_argument);
+  chol.analyse(cs.a);
+  EXPECT_THROW(chol.factorize(other), std::invalid_argument);
   // The factorisation works on nodes: a size that is not a whole number of
   // them is refused.
   SparseMatrix odd(4, 4);
   odd.setIdentity();
   odd.makeCompressed();
-  EXPECT_THROW(ldlt.analyse(odd), std::invalid_argument);
+  EXPECT_THROW(chol.analyse(odd), std::invalid_argument);
 }
 
 // A node coupled to nothing has only a diagonal mass block: the factor
 // fills the rest of its block with zeros and solves it to round-off (its
-// Cholesky factor holds square roots of the masses).
-TEST(SparseLdlt, LoneNodesWithDiagonalBlocks) {
+// pivot blocks hold the reciprocal square roots of the masses).
+TEST(BlockCholesky, LoneNodesWithDiagonalBlocks) {
   SparseMatrix a(6, 6);
   const double mass[] = {2.0, 4.0, 8.0, 0.5, 0.25, 1.0};
   for (int d = 0; d < 6; ++d) a.insert(d, d) = mass[d];
   a.makeCompressed();
-  SparseLdlt ldlt;
-  ldlt.analyse(a);
-  ASSERT_TRUE(ldlt.factorize(a));
+  BlockCholesky chol;
+  chol.analyse(a);
+  ASSERT_TRUE(chol.factorize(a));
   VecX x;
-  ldlt.solve(VecX::Ones(6), x);
+  chol.solve(VecX::Ones(6), x);
   for (int d = 0; d < 6; ++d) EXPECT_DOUBLE_EQ(x[d], 1.0 / mass[d]);
   Eigen::MatrixXd sub;
-  ldlt.inverse_submatrix({5, 0, 3}, sub);
+  chol.inverse_submatrix({5, 0, 3}, sub);
   EXPECT_DOUBLE_EQ(sub(0, 0), 1.0);
   EXPECT_DOUBLE_EQ(sub(1, 1), 0.5);
   EXPECT_DOUBLE_EQ(sub(2, 2), 2.0);

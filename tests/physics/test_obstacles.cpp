@@ -293,7 +293,7 @@ TEST(ObstacleContact, DelassusOfNodesOnTwoSurfacesMatchesDenseReference) {
   }
   ASSERT_GE(points.size(), 6u);
 
-  lp::SparseLdlt ldlt;
+  lp::BlockCholesky ldlt;
   ldlt.analyse(a);
   ASSERT_TRUE(ldlt.factorize(a));
   lp::ContactOperatorWork work;

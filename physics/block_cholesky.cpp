@@ -1,4 +1,4 @@
-#include "physics/sparse_ldlt.hpp"
+#include "physics/block_cholesky.hpp"
 
 #include <cholmod.h>
 
@@ -88,7 +88,7 @@ std::vector<int> fill_reducing_order(int nodes, std::vector<int>& start, std::ve
   if (symbolic == nullptr) {
     const int status = common.status;
     cholmod_finish(&common);
-    throw std::runtime_error("SparseLdlt: CHOLMOD's ordering failed (status " + std::to_string(status) + ")");
+    throw std::runtime_error("BlockCholesky: CHOLMOD's ordering failed (status " + std::to_string(status) + ")");
   }
   const int* perm = static_cast<const int*>(symbolic->Perm);
   std::vector<int> order(perm, perm + nodes);
@@ -99,12 +99,12 @@ std::vector<int> fill_reducing_order(int nodes, std::vector<int>& start, std::ve
 
 }  // namespace
 
-void SparseLdlt::analyse(const SparseMatrix& a) {
-  if (a.rows() != a.cols()) throw std::invalid_argument("SparseLdlt::analyse: matrix is not square");
+void BlockCholesky::analyse(const SparseMatrix& a) {
+  if (a.rows() != a.cols()) throw std::invalid_argument("BlockCholesky::analyse: matrix is not square");
   if (a.rows() % 3 != 0)
-    throw std::invalid_argument("SparseLdlt::analyse: size " + std::to_string(a.rows()) +
+    throw std::invalid_argument("BlockCholesky::analyse: size " + std::to_string(a.rows()) +
                                 " is not a whole number of 3-dof nodes");
-  if (!a.isCompressed()) throw std::invalid_argument("SparseLdlt::analyse: matrix is not compressed");
+  if (!a.isCompressed()) throw std::invalid_argument("BlockCholesky::analyse: matrix is not compressed");
   factorized_ = false;
   n_ = static_cast<int>(a.rows());
   nodes_ = n_ / 3;
@@ -160,7 +160,7 @@ void SparseLdlt::analyse(const SparseMatrix& a) {
     const auto first = block_row_.begin() + column_start_[static_cast<std::size_t>(j)];
     const auto last = block_row_.begin() + column_start_[static_cast<std::size_t>(j) + 1];
     const auto found = std::lower_bound(first, last, i);
-    if (found == last || *found != i) throw std::logic_error("SparseLdlt: a block missing from the factor's pattern");
+    if (found == last || *found != i) throw std::logic_error("BlockCholesky: a block missing from the factor's pattern");
     return nodes_ + static_cast<int>(found - block_row_.begin());
   };
 
@@ -201,13 +201,13 @@ void SparseLdlt::analyse(const SparseMatrix& a) {
   work_.resize(n_);
 }
 
-bool SparseLdlt::factorize(const SparseMatrix& a) {
-  if (column_start_.empty()) throw std::logic_error("SparseLdlt::factorize before analyse");
-  if (a.rows() != n_ || a.cols() != n_) throw std::invalid_argument("SparseLdlt::factorize: size differs from the analysed matrix");
+bool BlockCholesky::factorize(const SparseMatrix& a) {
+  if (column_start_.empty()) throw std::logic_error("BlockCholesky::factorize before analyse");
+  if (a.rows() != n_ || a.cols() != n_) throw std::invalid_argument("BlockCholesky::factorize: size differs from the analysed matrix");
   if (!a.isCompressed() || a.nonZeros() != static_cast<Eigen::Index>(a_row_.size()) ||
       !std::equal(a_start_.begin(), a_start_.end(), a.outerIndexPtr()) ||
       !std::equal(a_row_.begin(), a_row_.end(), a.innerIndexPtr()))
-    throw std::invalid_argument("SparseLdlt::factorize: pattern differs from the analysed matrix");
+    throw std::invalid_argument("BlockCholesky::factorize: pattern differs from the analysed matrix");
   factorized_ = false;
   for (Mat3& b : blocks_) b.setZero();
   double* out = blocks_.empty() ? nullptr : blocks_.front().data();
@@ -242,13 +242,13 @@ bool SparseLdlt::factorize(const SparseMatrix& a) {
   return true;
 }
 
-void SparseLdlt::require_factor() const {
-  if (!factorized_) throw std::logic_error("SparseLdlt: no valid factorisation");
+void BlockCholesky::require_factor() const {
+  if (!factorized_) throw std::logic_error("BlockCholesky: no valid factorisation");
 }
 
-void SparseLdlt::solve(const VecX& b, VecX& x) {
+void BlockCholesky::solve(const VecX& b, VecX& x) {
   require_factor();
-  if (b.size() != n_) throw std::invalid_argument("SparseLdlt::solve: right-hand side has the wrong size");
+  if (b.size() != n_) throw std::invalid_argument("BlockCholesky::solve: right-hand side has the wrong size");
   VecX& y = work_;
   for (int k = 0; k < nodes_; ++k) y.segment<3>(3 * k) = b.segment<3>(3 * node_at_[static_cast<std::size_t>(k)]);
   // C y = P b, column by column (C: L with the C_j on its diagonal).
@@ -271,13 +271,13 @@ void SparseLdlt::solve(const VecX& b, VecX& x) {
   for (int k = 0; k < nodes_; ++k) x.segment<3>(3 * node_at_[static_cast<std::size_t>(k)]) = y.segment<3>(3 * k);
 }
 
-void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd& out) {
+void BlockCholesky::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd& out) {
   require_factor();
   const int q = static_cast<int>(dofs.size());
   out.resize(q, q);
   if (q == 0) return;
   for (int d : dofs)
-    if (d < 0 || d >= n_) throw std::invalid_argument("SparseLdlt::inverse_submatrix: dof " + std::to_string(d) + " out of range");
+    if (d < 0 || d >= n_) throw std::invalid_argument("BlockCholesky::inverse_submatrix: dof " + std::to_string(d) + " out of range");
 
   // A dof's row in pivot order: its node's position, then its place in the node.
   const auto pos = [&](int k) {
@@ -290,7 +290,7 @@ void SparseLdlt::inverse_submatrix(const std::vector<int>& dofs, Eigen::MatrixXd
   std::sort(order_.begin(), order_.end(), [&](int a, int b) { return pos(a) < pos(b); });
   for (int k = 1; k < q; ++k)
     if (pos(order_[static_cast<std::size_t>(k)]) == pos(order_[static_cast<std::size_t>(k - 1)]))
-      throw std::invalid_argument("SparseLdlt::inverse_submatrix: repeated dof");
+      throw std::invalid_argument("BlockCholesky::inverse_submatrix: repeated dof");
 
   block_.resize(static_cast<std::size_t>(n_) * kBlock);
   double* y = block_.data();

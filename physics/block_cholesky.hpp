@@ -29,7 +29,7 @@
 
 namespace lockworm::physics {
 
-class SparseLdlt {
+class BlockCholesky {
  public:
   // Fill-reducing ordering and symbolic factorisation of the pattern of a
   // (only its lower triangle is read; a may store both). Throws
