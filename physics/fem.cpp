@@ -331,7 +331,8 @@ void hex_add_force(const HexElement& e, FemMode mode, const Lame& lame, const Ve
 // K1 = sum_g w_g vec(H_g^T) vec(H_g^T)^T (block (a, b) of K1 is
 // sum w h_a h_b^T, its trace sum w g_a.g_b), and with M = B diag(m) B^T,
 // -[h_a]x M [h_b]x = sum_j m_j (h_a x b_j)(h_b x b_j)^T is another Gram
-// matrix. Two small fixed-size products replace 512 block updates.
+// matrix. Gram products (K1 by its 36 distinct blocks) replace 512 block
+// updates.
 namespace {
 
 // The stiffness of the element at nodal positions X. rotations, when given,
@@ -364,20 +365,29 @@ void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Ma
     Z.col(g) = Eigen::Map<const Eigen::Matrix<double, 24, 1>>(Ht.data());
     Zw.col(g) = e.weight[g] * Z.col(g);
   }
-  const Mat24 K1 = Zw * Z.transpose();
+  // K1 by its 3x3 blocks, each a fixed-size 3x8x3 product: K1 is
+  // symmetric, so block (b, a) is block (a, b) transposed, and 36 products
+  // do what a general 24 x 24 product (and its packing) did with 64.
+  std::array<Mat3, 64> k1;  // block (a, b) at 8 b + a
+  for (int b = 0; b < 8; ++b)
+    for (int a = b; a < 8; ++a) {
+      k1[static_cast<std::size_t>(8 * b + a)].noalias() =
+          Zw.middleRows<3>(3 * a) * Z.middleRows<3>(3 * b).transpose();
+      k1[static_cast<std::size_t>(8 * a + b)] = k1[static_cast<std::size_t>(8 * b + a)].transpose();
+    }
   Mat24 K3;
   if (full) K3.noalias() = Yw * Y.transpose();
 
   for (int b = 0; b < 8; ++b)
     for (int a = 0; a < 8; ++a) {
-      const Mat3 k1 = K1.block<3, 3>(3 * a, 3 * b);
+      const Mat3& k1_ab = k1[static_cast<std::size_t>(8 * b + a)];
       Mat3 blk;
       if (full) {
-        blk = lambda * k1 + K3.block<3, 3>(3 * a, 3 * b);
-        blk.diagonal().array() += 2.0 * mu * k1.trace();
+        blk = lambda * k1_ab + K3.block<3, 3>(3 * a, 3 * b);
+        blk.diagonal().array() += 2.0 * mu * k1_ab.trace();
       } else {
-        blk = lambda * k1 + mu * K1.block<3, 3>(3 * b, 3 * a);
-        blk.diagonal().array() += mu * k1.trace();
+        blk = lambda * k1_ab + mu * k1[static_cast<std::size_t>(8 * a + b)];
+        blk.diagonal().array() += mu * k1_ab.trace();
       }
       stiffness.add(e.nodes[a], e.nodes[b], blk);
     }
