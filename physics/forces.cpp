@@ -1,6 +1,7 @@
 #include "physics/forces.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "physics/springs.hpp"
 
@@ -52,14 +53,14 @@ void add_drag(const Model& model, const VecX& x, const VecX& v, VecX& force, Jac
   }
 }
 
-// A spring's stiffness: its passive law's, then a muscle's active law's,
-// added even when the muscle is inactive so that the sparsity pattern stays
-// fixed.
-void add_spring_stiffness(const Model& model, const Spring& s, const VecX& x, const VecX& theta,
+// A spring's stiffness block: its passive law's plus, on a muscle, its
+// active law's (even when the muscle is inactive, so that the sparsity
+// pattern stays fixed), added to its two nodes once.
+void add_spring_stiffness(const Model& model, const Spring& s, const SpringAxis& axis, const BiphasicLaw* active,
                           JacobianBlocks& stiffness) {
-  spring_add_stiffness(passive_law(model, s), x, s.a, s.b, true, stiffness);
-  if (is_muscle(s))
-    spring_add_stiffness(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b, true, stiffness);
+  Mat3 h = spring_hessian_block(passive_law(model, s), axis, true);
+  if (active) h += spring_hessian_block(*active, axis, true);
+  add_two_node_blocks(stiffness, s.a, s.b, h);
 }
 
 }  // namespace
@@ -87,21 +88,30 @@ void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v,
 
   for (int i = 0; i < n; ++i) force.segment<3>(3 * i) += model.mass()[3 * i] * p.gravity;
 
+  // One axis per spring serves its spring, its dashpot and its muscle.
   for (const Spring& s : model.geometry().springs) {
-    const BiphasicLaw passive = passive_law(model, s);
+    const SpringAxis axis = spring_axis(x, s.a, s.b);
     const double c = damping_of(model, s);
-    spring_add_force(passive, x, s.a, s.b, force);
-    damper_add_force(c, x, v, s.a, s.b, force);
-    if (damping) damper_add_jacobian(c, x, s.a, s.b, *damping);
-    if (is_muscle(s)) spring_add_force(muscle_law(model, s, spring_activation(model, s, theta)), x, s.a, s.b, force);
-    if (stiffness) add_spring_stiffness(model, s, x, theta, *stiffness);
+    add_two_node_force(force, s.a, s.b, spring_force_on_b(passive_law(model, s), axis));
+    add_two_node_force(force, s.a, s.b, damper_force_on_b(c, axis, v, s.a, s.b));
+    if (damping) add_two_node_blocks(*damping, s.a, s.b, damper_jacobian_block(c, axis));
+    std::optional<BiphasicLaw> active;
+    if (is_muscle(s)) {
+      active = muscle_law(model, s, spring_activation(model, s, theta));
+      add_two_node_force(force, s.a, s.b, spring_force_on_b(*active, axis));
+    }
+    if (stiffness) add_spring_stiffness(model, s, axis, active ? &*active : nullptr, *stiffness);
   }
 
   if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, force, damping);
 }
 
 void add_stiffness_but_hexes(const Model& model, const VecX& x, const VecX& theta, JacobianBlocks& stiffness) {
-  for (const Spring& s : model.geometry().springs) add_spring_stiffness(model, s, x, theta, stiffness);
+  for (const Spring& s : model.geometry().springs) {
+    const std::optional<BiphasicLaw> active =
+        is_muscle(s) ? std::optional(muscle_law(model, s, spring_activation(model, s, theta))) : std::nullopt;
+    add_spring_stiffness(model, s, spring_axis(x, s.a, s.b), active ? &*active : nullptr, stiffness);
+  }
 }
 
 void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, JacobianBlocks* stiffness,

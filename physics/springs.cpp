@@ -18,14 +18,7 @@ double BiphasicLaw::tension(double l) const {
 
 double BiphasicLaw::stiffness(double l) const { return l <= threshold ? k1 : k2; }
 
-namespace {
-
-struct Axis {
-  Vec3 u;
-  double length;
-};
-
-Axis axis(const VecX& x, int a, int b) {
+SpringAxis spring_axis(const VecX& x, int a, int b) {
   const Vec3 d = node(x, b) - node(x, a);
   const double l = d.norm();
   // A zero-length spring has no direction; any unit vector keeps the force
@@ -33,29 +26,43 @@ Axis axis(const VecX& x, int a, int b) {
   return {l > 0.0 ? Vec3(d / l) : Vec3::UnitX(), l};
 }
 
-}  // namespace
+Vec3 spring_force_on_b(const BiphasicLaw& law, const SpringAxis& s) { return -law.tension(s.length) * s.u; }
+
+Mat3 spring_hessian_block(const BiphasicLaw& law, const SpringAxis& s, bool definite) {
+  const Mat3 uu = s.u * s.u.transpose();
+  double geometric = s.length > 0.0 ? law.tension(s.length) / s.length : 0.0;
+  if (definite) geometric = std::max(0.0, geometric);
+  return law.stiffness(s.length) * uu + geometric * (Mat3::Identity() - uu);
+}
+
+Vec3 damper_force_on_b(double c, const SpringAxis& s, const VecX& v, int a, int b) {
+  return -c * (node(v, b) - node(v, a)).dot(s.u) * s.u;
+}
+
+Mat3 damper_jacobian_block(double c, const SpringAxis& s) { return c * s.u * s.u.transpose(); }
+
+void add_two_node_force(VecX& f, int a, int b, const Vec3& on_b) {
+  f.segment<3>(3 * b) += on_b;
+  f.segment<3>(3 * a) -= on_b;
+}
+
+void add_two_node_blocks(JacobianBlocks& k, int a, int b, const Mat3& h) {
+  k.add(a, a, h);
+  k.add(b, b, h);
+  k.add(a, b, -h);
+  k.add(b, a, -h);
+}
 
 double spring_energy(const BiphasicLaw& law, const VecX& x, int a, int b) {
   return law.energy((node(x, b) - node(x, a)).norm());
 }
 
 void spring_add_force(const BiphasicLaw& law, const VecX& x, int a, int b, VecX& f) {
-  const Axis s = axis(x, a, b);
-  const Vec3 fb = -law.tension(s.length) * s.u;
-  f.segment<3>(3 * b) += fb;
-  f.segment<3>(3 * a) -= fb;
+  add_two_node_force(f, a, b, spring_force_on_b(law, spring_axis(x, a, b)));
 }
 
 void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, JacobianBlocks& k) {
-  const Axis s = axis(x, a, b);
-  const Mat3 uu = s.u * s.u.transpose();
-  double geometric = s.length > 0.0 ? law.tension(s.length) / s.length : 0.0;
-  if (definite) geometric = std::max(0.0, geometric);
-  const Mat3 h = law.stiffness(s.length) * uu + geometric * (Mat3::Identity() - uu);
-  k.add(a, a, h);
-  k.add(b, b, h);
-  k.add(a, b, -h);
-  k.add(b, a, -h);
+  add_two_node_blocks(k, a, b, spring_hessian_block(law, spring_axis(x, a, b), definite));
 }
 
 void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, Triplets& k) {
@@ -64,25 +71,17 @@ void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, b
 }
 
 double damper_rayleigh(double c, const VecX& x, const VecX& v, int a, int b) {
-  const Axis s = axis(x, a, b);
+  const SpringAxis s = spring_axis(x, a, b);
   const double rate = (node(v, b) - node(v, a)).dot(s.u);
   return 0.5 * c * rate * rate;
 }
 
 void damper_add_force(double c, const VecX& x, const VecX& v, int a, int b, VecX& f) {
-  const Axis s = axis(x, a, b);
-  const Vec3 fb = -c * (node(v, b) - node(v, a)).dot(s.u) * s.u;
-  f.segment<3>(3 * b) += fb;
-  f.segment<3>(3 * a) -= fb;
+  add_two_node_force(f, a, b, damper_force_on_b(c, spring_axis(x, a, b), v, a, b));
 }
 
 void damper_add_jacobian(double c, const VecX& x, int a, int b, JacobianBlocks& d) {
-  const Axis s = axis(x, a, b);
-  const Mat3 h = c * s.u * s.u.transpose();
-  d.add(a, a, h);
-  d.add(b, b, h);
-  d.add(a, b, -h);
-  d.add(b, a, -h);
+  add_two_node_blocks(d, a, b, damper_jacobian_block(c, spring_axis(x, a, b)));
 }
 
 void damper_add_jacobian(double c, const VecX& x, int a, int b, Triplets& d) {

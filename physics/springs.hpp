@@ -25,6 +25,25 @@ inline BiphasicLaw active_law(double theta, double ks, double active_rest) {
   return {k, k, active_rest, 1e300};
 }
 
+// The unit vector from node a to node b and the distance between them: all
+// that the spring and dashpot terms below need of the positions. A spring
+// with a dashpot and a muscle on it computes it once for all of them.
+struct SpringAxis {
+  Vec3 u;
+  double length;
+};
+SpringAxis spring_axis(const VecX& x, int a, int b);
+
+// The terms of one element on a given axis. A two-node element's force on a
+// is minus its force on b, and its 3x3 Jacobian blocks are h on (a, a) and
+// (b, b), -h on (a, b) and (b, a) (add_two_node_blocks, in that order).
+Vec3 spring_force_on_b(const BiphasicLaw& law, const SpringAxis& s);
+Mat3 spring_hessian_block(const BiphasicLaw& law, const SpringAxis& s, bool definite);
+Vec3 damper_force_on_b(double c, const SpringAxis& s, const VecX& v, int a, int b);
+Mat3 damper_jacobian_block(double c, const SpringAxis& s);
+void add_two_node_force(VecX& f, int a, int b, const Vec3& on_b);
+void add_two_node_blocks(JacobianBlocks& k, int a, int b, const Mat3& h);
+
 // A spring's energy along its length; force and Hessian blocks on its nodes.
 double spring_energy(const BiphasicLaw& law, const VecX& x, int a, int b);
 void spring_add_force(const BiphasicLaw& law, const VecX& x, int a, int b, VecX& f);
