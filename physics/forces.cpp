@@ -53,11 +53,18 @@ void add_drag(const Model& model, const VecX& x, const VecX& v, VecX& force, Jac
   }
 }
 
+// A muscle's active law at its activation (spring_activation, below); none
+// for a spring without a muscle.
+std::optional<BiphasicLaw> active_law_of(const Model& model, const Spring& s, const VecX& theta) {
+  if (!is_muscle(s)) return std::nullopt;
+  return muscle_law(model, s, spring_activation(model, s, theta));
+}
+
 // A spring's stiffness block: its passive law's plus, on a muscle, its
 // active law's (even when the muscle is inactive, so that the sparsity
 // pattern stays fixed), added to its two nodes once.
-void add_spring_stiffness(const Model& model, const Spring& s, const SpringAxis& axis, const BiphasicLaw* active,
-                          JacobianBlocks& stiffness) {
+void add_spring_stiffness(const Model& model, const Spring& s, const SpringAxis& axis,
+                          const std::optional<BiphasicLaw>& active, JacobianBlocks& stiffness) {
   Mat3 h = spring_hessian_block(passive_law(model, s), axis, true);
   if (active) h += spring_hessian_block(*active, axis, true);
   add_two_node_blocks(stiffness, s.a, s.b, h);
@@ -95,23 +102,17 @@ void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v,
     add_two_node_force(force, s.a, s.b, spring_force_on_b(passive_law(model, s), axis));
     add_two_node_force(force, s.a, s.b, damper_force_on_b(c, axis, v, s.a, s.b));
     if (damping) add_two_node_blocks(*damping, s.a, s.b, damper_jacobian_block(c, axis));
-    std::optional<BiphasicLaw> active;
-    if (is_muscle(s)) {
-      active = muscle_law(model, s, spring_activation(model, s, theta));
-      add_two_node_force(force, s.a, s.b, spring_force_on_b(*active, axis));
-    }
-    if (stiffness) add_spring_stiffness(model, s, axis, active ? &*active : nullptr, *stiffness);
+    const std::optional<BiphasicLaw> active = active_law_of(model, s, theta);
+    if (active) add_two_node_force(force, s.a, s.b, spring_force_on_b(*active, axis));
+    if (stiffness) add_spring_stiffness(model, s, axis, active, *stiffness);
   }
 
   if (model.is_worm() && (p.drag_tangential > 0.0 || p.drag_normal > 0.0)) add_drag(model, x, v, force, damping);
 }
 
 void add_stiffness_but_hexes(const Model& model, const VecX& x, const VecX& theta, JacobianBlocks& stiffness) {
-  for (const Spring& s : model.geometry().springs) {
-    const std::optional<BiphasicLaw> active =
-        is_muscle(s) ? std::optional(muscle_law(model, s, spring_activation(model, s, theta))) : std::nullopt;
-    add_spring_stiffness(model, s, spring_axis(x, s.a, s.b), active ? &*active : nullptr, stiffness);
-  }
+  for (const Spring& s : model.geometry().springs)
+    add_spring_stiffness(model, s, spring_axis(x, s.a, s.b), active_law_of(model, s, theta), stiffness);
 }
 
 void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, JacobianBlocks* stiffness,
