@@ -373,7 +373,7 @@ void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Ma
     for (int a = b; a < 8; ++a) {
       k1[static_cast<std::size_t>(8 * b + a)].noalias() =
           Zw.middleRows<3>(3 * a) * Z.middleRows<3>(3 * b).transpose();
-      k1[static_cast<std::size_t>(8 * a + b)] = k1[static_cast<std::size_t>(8 * b + a)].transpose();
+      if (a != b) k1[static_cast<std::size_t>(8 * a + b)] = k1[static_cast<std::size_t>(8 * b + a)].transpose();
     }
   Mat24 K3;
   if (full) K3.noalias() = Yw * Y.transpose();
