@@ -25,9 +25,9 @@ struct GaitOptions {
   std::vector<double> viscosities;
   double duration = 6.0;          // simulated s per load
   // One physics step for every load. The agar scenes step the body every
-  // 2 ms, but in water that step lengthens the wave by 12 % and slows the
-  // swim by 15 % against 1 ms (docs/tradeoffs.md), so the sweep uses the
-  // step that holds at its fast end.
+  // 4 ms, but in water already a 2 ms step lengthens the wave by 12 % and
+  // slows the swim by 15 % against 1 ms (docs/performance.md), so the sweep
+  // uses the step that holds at its fast end.
   double physics_dt_s = 1e-3;
   std::string backend = "hls";
   std::filesystem::path csv = "docs/gait.csv";

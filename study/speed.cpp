@@ -36,8 +36,9 @@ struct Case {
 };
 
 // Water: 1 mPa s, the liquid of the gait sweep's first load (study/gait.cpp),
-// at the 1 ms physics step of scenes/swim.json: the agar scenes' 2 ms step
-// is 12 % off in wavelength there (docs/tradeoffs.md).
+// at the 1 ms physics step of scenes/swim.json: already a 2 ms step is 12 %
+// off in wavelength there, and the agar scenes step at 4 ms
+// (docs/performance.md).
 const Case kCases[] = {
     {"agar-motor", "crawl-neural.json", nullptr, nullptr},
     {"agar-connectome", "connectome.json", nullptr, nullptr},

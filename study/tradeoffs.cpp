@@ -29,8 +29,9 @@ namespace fs = std::filesystem;
 using physics::FemMode;
 using physics::IntegratorKind;
 
-// Every run is sampled on this grid; every dt of the study divides it.
-constexpr double kSamplePeriod = 0.01;  // s
+// Every run is sampled on this grid; every dt of the study divides it
+// (0.5 to 10 ms, and the agar scenes' 4 ms physics step).
+constexpr double kSamplePeriod = 0.02;  // s
 // Body positions of the curvature kymograph, as fractions of the arc
 // length (cell centres), the same for every resolution.
 constexpr int kKymographPoints = 24;
@@ -93,7 +94,7 @@ std::vector<Setting> settings(bool quick) {
   }
   s.push_back({"reference", "reference", ref});
   for (double dt : {1e-3, 2e-3, 5e-3, 1e-2}) s.push_back({"physics dt", "dt " + sci(dt), with_dt(ref, dt)});
-  for (double dt : {1e-3, 2e-3}) {
+  for (double dt : {1e-3, 2e-3, 4e-3}) {
     Knobs k = ref;
     k.dt = dt;
     s.push_back({"physics dt under the neural step", "dt " + sci(dt) + ", neural dt " + sci(ref.neural_dt), k});
@@ -143,28 +144,35 @@ std::vector<Setting> settings(bool quick) {
     k.formats = hls::Formats{.v_frac = v, .k_frac = kf};
     s.push_back({"word widths", "hls " + hls::format_name(*k.formats), k});
   }
-  // The scene's own settings (crawl-neural.json: a 2 ms physics step under
+  // The scene's own settings (crawl-neural.json: a 4 ms physics step under
   // the 1 ms neural step, 25 x 4, corotational, 100 sweeps) on the
-  // fixed-point twin, the defaults before them (one 1 ms physics step per
-  // neural step), then cheaper variants.
+  // fixed-point twin, the defaults before them (a 2 ms physics step, and
+  // before that one 1 ms physics step per neural step), then cheaper
+  // variants.
   Knobs defaults;
   defaults.backend = "hls";
-  defaults.dt = 2e-3;  // two 1 ms neural steps per physics step
+  defaults.dt = 4e-3;  // four 1 ms neural steps per physics step
   defaults.neural_dt = 1e-3;
   defaults.rings = 25;
   defaults.contact_iterations = 100;
   s.push_back({"combined", "scene defaults (hls)", defaults});
-  Knobs single = defaults;
-  single.dt = 1e-3;
-  s.push_back({"combined", "scene defaults, physics dt 1 ms (hls)", single});
+  for (double dt : {2e-3, 1e-3}) {
+    Knobs earlier = defaults;
+    earlier.dt = dt;
+    s.push_back({"combined", "scene defaults, physics dt " + std::to_string(std::lround(dt * 1e3)) + " ms (hls)", earlier});
+  }
   Knobs cheap = with_dt(defaults, 2e-3);
   cheap.rings = 13;
   cheap.contact_iterations = 30;
   s.push_back({"combined", "13x4 2 ms 30 sweeps", cheap});
+  // Linear FEM at the 4 ms step fails the energy guard on the first step
+  // (the body settling onto the floor on its side gains 0.77 of the
+  // step's energy scale), so its row keeps the 2 ms step it had.
   Knobs lin = defaults;
+  lin.dt = 2e-3;
   lin.fem = FemMode::linear;
   lin.contact_iterations = 30;
-  s.push_back({"combined", "defaults linear FEM 30 sweeps", lin});
+  s.push_back({"combined", "defaults linear FEM 2 ms 30 sweeps", lin});
   return s;
 }
 

@@ -157,11 +157,12 @@ TEST(Experiments, GaitAdaptsFromWaterToAgar) {
 // Crawling through an array of pillars (scenes/pillars.json): from the
 // recorded node positions and the pillars' own geometry (not the solver's
 // gaps), no node ever gets inside a pillar beyond the contact solver's
-// tolerance (measured: 0.4 nm into pillars over 4 s), the body does press
-// against pillars, and it gets through. Measured over 4 s: 0.333 mm along
-// the start heading and 0.334 mm displacement (crawl-neural.json without
-// pillars: 0.475 mm and 0.479 mm), a node on a pillar in 111 of the 401
-// frames.
+// tolerance (measured: 0.6 nm into pillars over 4 s), the body does press
+// against pillars, and it gets through. Measured over 4 s at the scene's
+// 4 ms physics step: 0.335 mm along the start heading and 0.336 mm
+// displacement, a node on a pillar in 54 of the 201 frames (at 2 ms:
+// 0.333 and 0.334 mm, 111 of 401 frames; crawl-neural.json without pillars
+// 0.475 and 0.479 mm).
 TEST(Experiments, CrawlsThroughPillarsWithoutPassingThroughThem) {
   Scene scene = load_scene(fs::path(LOCKWORM_SCENES_DIR) / "pillars.json");
   scene.run.duration = 4.0;
@@ -200,7 +201,8 @@ TEST(Experiments, CrawlsThroughPillarsWithoutPassingThroughThem) {
   const double distance = summary["distance_mm"].get<double>();
   std::printf("pillars: %.3f mm along the heading, %.3f mm displacement, deepest %.2g um, touching in %d of %d frames\n",
               distance, summary["displacement_mm"].get<double>(), 1e6 * deepest, frames_touching, frames);
-  ASSERT_EQ(frames, 401);
+  // One frame at the start and one every trajectory_every physics steps.
+  ASSERT_EQ(frames, 1 + std::lround(scene.run.duration / (scene.physics.dt * scene.run.trajectory_every)));
   EXPECT_GT(deepest, -0.05e-6) << "a node went into a pillar";
   EXPECT_GT(frames_touching, frames / 5) << "the worm hardly touched the pillars";
   EXPECT_GT(distance, 0.3) << "no progress among the pillars";
@@ -210,7 +212,7 @@ TEST(Experiments, CrawlsThroughPillarsWithoutPassingThroughThem) {
 // numerics"): the gait's frequency, wavelength and speed change by less than
 // 10 % when the numerics are refined, each refinement the reference for the
 // default: twice the rings, half the step (driver.neural_dt_s halved and
-// solver.dt_s, 2 ms under the 1 ms neural step on agar, brought down to it:
+// solver.dt_s, 4 ms under the 1 ms neural step on agar, brought down to it:
 // halving only the physics step leaves the neural dynamics' discretisation
 // as it was), and the float backend against the
 // fixed-point hls. Full 6 s runs as in the table there: 4 s runs move the
@@ -235,17 +237,17 @@ TEST(Convergence, AgarCrawlHoldsAtHalfTheStepAndOnFloat) {
   expect_gait_within(run("crawl-neural.json", {}, "float"), base, 0.1, kGait, "float against hls");
 }
 
-// Two neural steps per physics step, the agar scenes' default: the body is
-// stepped at 2 ms on the mean theta of the two 1 ms neural intervals
+// Four neural steps per physics step, the agar scenes' default: the body is
+// stepped at 4 ms on the mean theta of the four 1 ms neural intervals
 // (docs/bridge.md). Against one physics step per neural step the gait holds
-// (measured: frequency -0.7 %, wavelength 0.0 %, speed -1.1 %); in water it
-// does not (wavelength +12 %, speed -15 %: docs/performance.md), so the
-// swim keeps one step.
-TEST(Convergence, AgarCrawlHoldsWithTwoNeuralStepsPerPhysicsStep) {
+// (measured: frequency -2.3 %, wavelength 0.0 %, speed -3.4 %); in water a
+// shared step does not (at 2 ms: wavelength +12 %, speed -15 %:
+// docs/performance.md), so the swim keeps one step.
+TEST(Convergence, AgarCrawlHoldsWithFourNeuralStepsPerPhysicsStep) {
   const nlohmann::json base = run("crawl-neural.json");
-  ASSERT_EQ(base["steps"].get<double>() * 2, base["neural_steps"].get<double>()) << "crawl-neural.json shares its physics step";
+  ASSERT_EQ(base["steps"].get<double>() * 4, base["neural_steps"].get<double>()) << "crawl-neural.json shares its physics step";
   expect_gait_within(run("crawl-neural.json", {"solver.dt_s=0.001"}), base, 0.05, kGait,
-                     "a 2 ms physics step under the 1 ms neural step");
+                     "a 4 ms physics step under the 1 ms neural step");
 }
 
 // The spring constants are per length of body (physics/params.hpp,
@@ -256,12 +258,13 @@ TEST(Convergence, SwimmingHoldsWithTwiceTheRings) {
 }
 
 // On agar frequency and wavelength hold with twice the rings (measured
-// against the 50-ring run, at the scene's 2 ms physics step: 9.7 % and
-// 9.2 %, close to the bound), the speed does not converge: the agar gait's
+// against the 50-ring run, at the scene's 4 ms physics step: 6.0 % and
+// 5.4 %; at 2 ms 9.7 % and 9.2 %), the speed does not converge: the agar gait's
 // mid-body units drop a cycle in some runs and not in others, and which it
 // does changes with the rings as with a 1 % change of command_mV, so the
 // speed falls into two clusters over 25..100 rings (docs/locomotion.md).
-// At 2 ms the two runs happen to land 7.8 % apart (11.0 % at 1 ms): the
+// At 4 ms the two runs happen to land 9.3 % apart (2 ms: 7.8 %, 1 ms:
+// 11.0 %): the
 // speed bound is the next test, disabled until the gait is phase-locked
 // along the body, not while it passes by which cluster a run falls in.
 TEST(Convergence, AgarCrawlFrequencyAndWavelengthHoldWithTwiceTheRings) {

@@ -108,11 +108,12 @@ double axial_speed_mm_per_s(const std::vector<std::vector<double>>& rows, int no
 // membrane (tau 1.5 s) holds AVA up for seconds after the tap, and RIM,
 // following AVA, silences AVB: the worm reverses, for longer than the 0.2 s
 // tap, then crawls forward again, as in Rankin's tap assays (measured, tap
-// at 4 s, hls: -0.023 mm/s over 4.2-6 s, +0.142 mm/s over 7-8 s, a
-// reversal of 0.056 mm). The float engine gives -0.024 mm/s and 0.076 mm
-// at every physics step from 0.5 to 2 ms; hls at 1 ms gave -0.059 mm/s,
-// its rounding near the A-type neurons' threshold (docs/navigation.md), so
-// the bounds ask for a reversal, not for that figure.
+// at 4 s, hls, at the scene's 4 ms physics step: -0.028 mm/s over 4.2-6 s,
+// +0.155 mm/s over 7-8 s, a reversal of 0.066 mm). At 2 ms hls gave
+// -0.023 mm/s and 0.056 mm, at 1 ms -0.059 mm/s; float -0.048 mm/s at 4 ms
+// and -0.024 mm/s at 0.5 to 2 ms: the A-type neurons sit near their
+// threshold, where the step and the rounding decide (docs/navigation.md),
+// so the bounds ask for a reversal, not for that figure.
 TEST(SensoryExperiments, TapReversesAForwardCrawlForLongerThanTheTap) {
   nlohmann::json doc = scene_file("crawl-neural.json");
   doc["run"]["duration_s"] = 8.0;

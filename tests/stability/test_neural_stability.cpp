@@ -9,7 +9,7 @@
 // start (a passive body only dissipates); and rtl and hls stay bit-identical
 // under saturation (their clipping of the V format is the same). Each case
 // also runs with several neural steps sharing one physics step (the agar
-// scenes' 2 ms under 1 ms, and further, docs/bridge.md).
+// scenes' 4 ms under 1 ms, and further, docs/bridge.md).
 // A DivergenceError is an accepted outcome only where stated.
 #include <gtest/gtest.h>
 
@@ -149,10 +149,10 @@ void saturated_rtl_equals_hls(double seconds, int shared = 1) {
 
 TEST(NeuralStabilityFast, SaturatedInputsRtlEqualsHls) { saturated_rtl_equals_hls(0.5); }
 TEST(NeuralStabilityFull, SaturatedInputsRtlEqualsHls) { saturated_rtl_equals_hls(5.0); }
-// The same with the agar scenes' 2 ms physics step under the 1 ms neural
+// The same with the agar scenes' 4 ms physics step under the 1 ms neural
 // step: the mean theta of saturated steps is clipped alike on both twins.
-TEST(NeuralStabilityFast, SaturatedInputsTwoNeuralStepsPerPhysicsStepRtlEqualsHls) {
-  saturated_rtl_equals_hls(0.5, 2);
+TEST(NeuralStabilityFast, SaturatedInputsFourNeuralStepsPerPhysicsStepRtlEqualsHls) {
+  saturated_rtl_equals_hls(0.5, 4);
 }
 
 // Up to ten neural steps per physics step (a 10 ms physics step, the

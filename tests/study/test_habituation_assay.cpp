@@ -98,15 +98,19 @@ TEST(HabituationAssay, EveryTapOfEveryWormIsInTheCsvAndTheMeansAreItsOwn) {
 }
 
 // Rankin, Beck & Chiba 1990: the response to taps habituates faster at
-// short inter-stimulus intervals. Three worms, four 2 uN taps every 10 s
-// and every 40 s, scored on the reversals alone (measured: taps 2-4 keep
-// 51 % of the first tap's reversal every 10 s and 60 % every 40 s; the
-// full assay's five worms and six taps, 66 % and 92 %). About 70 s of CPU.
+// short inter-stimulus intervals. The assay as `lockworm bench habituation`
+// runs it (five worms, six 2 uN taps every 10 s and every 40 s), scored on
+// the reversals alone (measured: taps 2-6 keep 84 % of the first tap's
+// reversal every 10 s and 122 % every 40 s). A tap's reversal depends on
+// the phase of the crawl it meets as much as on the felt level, so fewer
+// worms or taps let the phase decide (three worms and four taps: 97 % and
+// 130 %). About 80 s of CPU.
 TEST(HabituationAssay, ShortIntervalsHabituateTheReversalMoreThanLongOnes) {
   HabituationOptions o = short_assay("order");
-  o.intervals_s = {10.0, 40.0};
-  o.worms = 3;
-  o.taps = 4;
+  const HabituationOptions defaults;
+  o.intervals_s = defaults.intervals_s;
+  o.worms = defaults.worms;
+  o.taps = defaults.taps;
   const HabituationResult r = run_habituation(o);
   ASSERT_EQ(r.series.size(), 2u);
   std::printf("taps every 10 s keep %.3f, every 40 s %.3f of the first reversal\n", r.series[0].retained,
