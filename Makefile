@@ -81,20 +81,20 @@ gait: build
 
 # The chemotaxis plate assay on hls, 10 worms of 60 s, intact and with the
 # attractant's sensing neurons ablated: rewrites docs/chemotaxis*.csv and
-# .svg (about 5 minutes; docs/navigation.md).
+# .svg (about 80 s; docs/navigation.md).
 chemotaxis: build
 	build/bin/lockworm bench chemotaxis --csv docs/chemotaxis.csv --svg docs/chemotaxis.svg
 	build/bin/lockworm bench chemotaxis --ablate ASEL,ASER --csv docs/chemotaxis-ablated.csv --svg docs/chemotaxis-ablated.svg
 
 # Its thermotaxis twin on scenes/thermotaxis.json, intact and without AFD:
-# docs/thermotaxis*.csv and .svg (about 5 minutes; docs/navigation.md).
+# docs/thermotaxis*.csv and .svg (about 75 s; docs/navigation.md).
 thermotaxis: build
 	build/bin/lockworm bench thermotaxis --csv docs/thermotaxis.csv --svg docs/thermotaxis.svg
 	build/bin/lockworm bench thermotaxis --ablate AFD --csv docs/thermotaxis-ablated.csv --svg docs/thermotaxis-ablated.svg
 
 # Tap habituation in behaviour on hls: trains of six 2 uN taps every 10 s
 # and every 40 s, five worms each: rewrites docs/habituation.csv and .svg
-# (about 4 minutes; docs/navigation.md).
+# (about 80 s; docs/navigation.md).
 habituation: build
 	build/bin/lockworm bench habituation --csv docs/habituation.csv --svg docs/habituation.svg
 
