@@ -43,8 +43,8 @@ void check_output_dir(const fs::path& dir) {
 
 // The files of a run that it writes as it goes, in the staging folder.
 // The midlines are the analysis's input (gait, responses, WCON), kept
-// exactly, and read back at the end; the file is removed before the folder
-// becomes DIR.
+// exactly, and read back at the end; the file is removed once the folder
+// has become DIR (a checkpoint needs it until then).
 constexpr const char* kMidlines = ".midlines.f64";
 // With run.format "hdf5" the tables are datasets of this one file instead.
 constexpr const char* kHdf5File = "run.h5";
@@ -331,7 +331,10 @@ class SceneRun {
       h5_.reset();
     }
     // The analyses walk the midlines on disk, so memory stays flat however
-    // long the run; the file is not an output and goes once they are done.
+    // long the run. The file is not an output, but it stays in the staging
+    // folder until the run is committed: a checkpoint needs it, and a run
+    // that dies from here on (killed, or a full disk under the report) must
+    // leave a checkpoint that still resumes.
     const analysis::MidlineRecord frames = midline_record();
     const fs::path dir = dir_;
     RunSummary summary = summary_;
@@ -399,7 +402,6 @@ class SceneRun {
     }
     write_wcon(dir / "trajectory.wcon", frames, scene_.source);
     j["wcon"] = {{"file", "trajectory.wcon"}, {"points_per_midline", 49}};
-    fs::remove(dir_ / kMidlines);
     write_file_atomically(dir / "summary.json", j.dump(2) + '\n');
     write_file_atomically(dir / "scene.resolved.json", scene_.resolved.dump(2) + '\n');
     if (!options_.trace_fst.empty()) rig_.reset();  // closes the waveform
@@ -618,9 +620,11 @@ RunSummary complete(SceneRun& run, PendingPath& staging, const fs::path& out_dir
   summary.realtime_factor = summary.wall_seconds > 0 ? summary.sim_seconds / summary.wall_seconds : 0.0;
   if (options.before_commit) options.before_commit(staging.partial());
   staging.commit();
-  // The run is complete; its checkpoint is superseded by the outputs.
+  // The run is complete; its checkpoint is superseded by the outputs, and
+  // the midlines it needed are no output.
   std::error_code ignored;
   if (every > 0) fs::remove(checkpoint, ignored);
+  fs::remove(out_dir / kMidlines, ignored);
   return summary;
 }
 

@@ -172,6 +172,30 @@ TEST(Checkpoint, ResumedRunBetweenWallsIsByteIdentical) {
   check_resume(scene, "walls");
 }
 
+// A run that dies after its last step, while it writes its outputs (where
+// the command line writes the report, or where a full disk stops it), keeps
+// a checkpoint that still resumes to the same bytes: the end of a run reads
+// the staging folder the checkpoint needs and must not take anything from
+// it before the folder is committed (it removed the recorded midlines, and
+// the resume failed: "missing from the checkpoint's staging folder").
+TEST(Checkpoint, RunThatDiesWritingItsOutputsResumesFromItsCheckpoint) {
+  const Scene scene = touch_scene("hls");
+  const fs::path straight = temp("end-straight");
+  const fs::path stopped = temp("end-stopped");
+  run_scene(scene, straight);
+  RunOptions options;
+  options.checkpoint_every = 0.04;
+  options.before_commit = [](const fs::path&) { throw Stop{}; };
+  EXPECT_THROW(run_scene(scene, stopped, options), Stop);
+  EXPECT_FALSE(fs::exists(stopped)) << "a run that died must leave no output folder";
+  ASSERT_TRUE(fs::exists(checkpoint_path(stopped)));
+  resume_run(checkpoint_path(stopped), stopped, RunOptions{});
+  expect_same_outputs(straight, stopped);
+  EXPECT_FALSE(fs::exists(checkpoint_path(stopped))) << "a completed run removes its checkpoint";
+  fs::remove_all(straight);
+  fs::remove_all(stopped);
+}
+
 // The checkpoint keeps the circuit itself: a network file changed or gone
 // after the checkpoint does not change the resumed run. The file holds the
 // motor circuit, and is replaced by the circuit without its A-type neurons
