@@ -91,14 +91,27 @@ void stop_at_second_checkpoint(const Scene& scene, const fs::path& out) {
   ASSERT_TRUE(fs::exists(checkpoint_path(out)));
 }
 
-// Runs `scene` once straight through and once stopped at its second
-// checkpoint and resumed, and compares every output.
-void check_resume(const Scene& scene, const std::string& name) {
+// Runs `scene` into `out` with a checkpoint every 0.04 s and kills it after
+// its last step, where the command line writes the report into the staging
+// folder (and where a full disk would stop it).
+void stop_while_writing_outputs(const Scene& scene, const fs::path& out) {
+  RunOptions options;
+  options.checkpoint_every = 0.04;
+  options.before_commit = [](const fs::path&) { throw Stop{}; };
+  EXPECT_THROW(run_scene(scene, out, options), Stop);
+  EXPECT_FALSE(fs::exists(out)) << "a run that died must leave no output folder";
+  ASSERT_TRUE(fs::exists(checkpoint_path(out)));
+}
+
+// Runs `scene` once straight through and once stopped (by default at its
+// second checkpoint) and resumed, and compares every output.
+void check_resume(const Scene& scene, const std::string& name,
+                  void (*stop)(const Scene&, const fs::path&) = stop_at_second_checkpoint) {
   const fs::path straight = temp(name + "-straight");
   const fs::path stopped = temp(name + "-stopped");
   run_scene(scene, straight);
 
-  stop_at_second_checkpoint(scene, stopped);
+  stop(scene, stopped);
 
   RunOptions resume;
   resume_run(checkpoint_path(stopped), stopped, resume);
@@ -179,21 +192,7 @@ TEST(Checkpoint, ResumedRunBetweenWallsIsByteIdentical) {
 // it before the folder is committed (it removed the recorded midlines, and
 // the resume failed: "missing from the checkpoint's staging folder").
 TEST(Checkpoint, RunThatDiesWritingItsOutputsResumesFromItsCheckpoint) {
-  const Scene scene = touch_scene("hls");
-  const fs::path straight = temp("end-straight");
-  const fs::path stopped = temp("end-stopped");
-  run_scene(scene, straight);
-  RunOptions options;
-  options.checkpoint_every = 0.04;
-  options.before_commit = [](const fs::path&) { throw Stop{}; };
-  EXPECT_THROW(run_scene(scene, stopped, options), Stop);
-  EXPECT_FALSE(fs::exists(stopped)) << "a run that died must leave no output folder";
-  ASSERT_TRUE(fs::exists(checkpoint_path(stopped)));
-  resume_run(checkpoint_path(stopped), stopped, RunOptions{});
-  expect_same_outputs(straight, stopped);
-  EXPECT_FALSE(fs::exists(checkpoint_path(stopped))) << "a completed run removes its checkpoint";
-  fs::remove_all(straight);
-  fs::remove_all(stopped);
+  check_resume(touch_scene("hls"), "end", stop_while_writing_outputs);
 }
 
 // The checkpoint keeps the circuit itself: a network file changed or gone
