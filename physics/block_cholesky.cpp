@@ -226,7 +226,10 @@ bool BlockCholesky::factorize(const SparseMatrix& a) {
     const int first = column_start_[static_cast<std::size_t>(j)], last = column_start_[static_cast<std::size_t>(j) + 1];
     for (int b = first; b < last; ++b) {
       // L_ij = S_ij C_j^-T: each row of S_ij solved against C_j, the
-      // three rows together column by column.
+      // three rows together column by column. This is solve_lower(d,
+      // l.transpose()), to the bit; through the transposed view the loop
+      // ran 1-3 % slower (bench speed, hls, 2026-12-25), so it is written
+      // on the columns.
       Mat3& l = blocks_[static_cast<std::size_t>(nodes_ + b)];
       l.col(0) *= d(0, 0);
       l.col(1) = (l.col(1) - d(1, 0) * l.col(0)) * d(1, 1);
