@@ -1,7 +1,8 @@
 // iCEBreaker (iCE40 UP5K, SG48) board top: the neural engine behind an SPI
-// slave on PMOD 1A. The PLL multiplies the 12 MHz oscillator to 24 MHz: at
-// 12 MHz (SCK at most 3 MHz) a closed-loop step's SPI traffic alone takes
-// most of a millisecond (rtl/fpga/README.md has the budget).
+// slave on PMOD 1A. The PLL multiplies the 12 MHz oscillator to 24 MHz, and
+// SCK may run at up to 1.25 times that (30 MHz): a closed-loop step's SPI
+// traffic then takes less time than the engine's step (rtl/fpga/README.md
+// has the budget).
 //
 // UsePll = 0 runs everything from the 12 MHz pin directly: for simulation
 // and lint, which have no SB_PLL40_PAD model, and for an engine that does not

@@ -114,27 +114,32 @@ def critical_path(pnr):
     }
 
 
-def spi_budget(clock_mhz, neurons_in, muscles, compute_cycles):
-    sck_mhz = clock_mhz / 4.0  # the slave's limit, SCK <= clk/4
+def spi_budget(clock_mhz, neurons_in, muscles, compute_cycles, sck_fmax_mhz=None):
+    # The slave's protocol allows SCK <= 1.25 clk (README); its SCK-clocked
+    # shifters must also close timing at that rate.
+    sck_mhz = clock_mhz * 1.25
+    if sck_fmax_mhz is not None:
+        sck_mhz = min(sck_mhz, sck_fmax_mhz)
     # Frames with their CRC (rtl/fpga/README.md): a write is command, 3
     # address bytes, 2 count bytes, the words, 2 CRC bytes and the ack byte;
-    # a read adds a 2-byte header CRC, the ack byte and the 2-byte MISO CRC;
-    # a no-op is 4 bytes (status, write counter, CRC).
+    # a read adds a 2-byte header CRC, the ack byte, a pad byte and the
+    # 2-byte MISO CRC; a no-op is 4 bytes (status, write counter, CRC).
     write_overhead = 6 + 2 + 1
     write_single = write_overhead + 2   # one 16-bit word
     start = write_overhead + 2
     poll = 4
-    theta = 6 + 2 + 1 + 2 * muscles + 2
+    theta = 6 + 2 + 1 + 1 + 2 * muscles + 2
     scattered = neurons_in * write_single + start + poll + theta
     burst = write_overhead + 2 * neurons_in + start + poll + theta
-    # CS setup, hold and the high time between transactions: about two SCK
-    # periods per transaction; after a write of n words CS stays high n + 8
-    # system clocks while the slave applies them.
-    gaps_scattered = 2 * (neurons_in + 3) + neurons_in * (1 + 8) / 4.0 + (1 + 8) / 4.0
-    gaps_burst = 2 * 4 + (neurons_in + 8) / 4.0 + (1 + 8) / 4.0
+    # In system clocks: CS set up 1 clock before SCK and held 1 after it,
+    # high 8 clocks between frames, and n + 12 more after a write of n
+    # words while the slave closes the frame and applies them.
+    frame_clocks = 1 + 1 + 8
+    gaps_scattered = (neurons_in + 3) * frame_clocks + neurons_in * (1 + 12) + (1 + 12)
+    gaps_burst = 4 * frame_clocks + (neurons_in + 12) + (1 + 12)
 
     def us(nbytes, gaps):
-        return (8 * nbytes + gaps) / sck_mhz
+        return 8 * nbytes / sck_mhz + gaps / clock_mhz
 
     compute_us = compute_cycles / clock_mhz
     return {
@@ -166,7 +171,11 @@ def cmd_report(args):
             r["yosys_cells"] = cells.get(cell, 0)
         return r
 
-    fmax = min(c["achieved"] for c in pnr["fmax"].values())
+    # The system clock's fmax, and SCK's (the SPI slave's shifters run on the
+    # SCK pin's own global net, named after the pin).
+    clocks = {name: c["achieved"] for name, c in pnr["fmax"].items()}
+    sck_fmax = min((f for name, f in clocks.items() if "spi_sck" in name), default=None)
+    fmax = min(f for name, f in clocks.items() if "spi_sck" not in name)
     cycles = step_cycles(args.step_cycles, args.neurons, args.muscles, args.entries)
     times = {}
     for t in args.times:
@@ -194,6 +203,8 @@ def cmd_report(args):
             "fmax_mhz": round(fmax, 2),
             "meets_target": fmax >= args.target_mhz,
             "meets_system_clock": fmax >= args.clock_mhz,
+            "sck_fmax_mhz": None if sck_fmax is None else round(sck_fmax, 2),
+            "sck_limit_mhz": 1.25 * args.clock_mhz,
             "critical_path": critical_path(pnr),
         },
         "neural_step": {
@@ -205,7 +216,7 @@ def cmd_report(args):
             "us_at_system_clock": round(cycles / args.clock_mhz, 1),
             "us_at_target": round(cycles / args.target_mhz, 1),
         },
-        "closed_loop_spi": spi_budget(args.clock_mhz, INPUT_WORDS, args.muscles, cycles),
+        "closed_loop_spi": spi_budget(args.clock_mhz, INPUT_WORDS, args.muscles, cycles, sck_fmax),
         "stage_seconds": times,
     }
     write_atomic(args.out, json.dumps(report, indent=2) + "\n")
@@ -216,12 +227,18 @@ def cmd_report(args):
           f"DSP {r['DSP']['used']}/{r['DSP']['available']}")
     print(f"[fpga] fmax {fmax:.2f} MHz (target {args.target_mhz} MHz, clock {args.clock_mhz} MHz); "
           f"full-connectome step at most {cycles} cycles = {cycles / fmax:.0f} us at fmax")
+    spi = report["closed_loop_spi"]
+    if sck_fmax is not None:
+        print(f"[fpga] SCK fmax {sck_fmax:.2f} MHz (the link allows {1.25 * args.clock_mhz:g}); one closed-loop step: "
+              f"{spi['spi_us_burst_inputs']} us of SPI at {spi['sck_mhz']:g} MHz, {spi['compute_us']} us of compute")
     print(f"[fpga] report: {args.out}")
     if fmax < args.clock_mhz:
         sys.exit(f"report.py: fmax {fmax:.2f} MHz is below the {args.clock_mhz} MHz system clock: "
                  "this bitstream would not work")
     if fmax < args.target_mhz:
         print(f"[fpga] WARNING: timing target {args.target_mhz} MHz missed (see timing.critical_path)")
+    if sck_fmax is not None and sck_fmax < 1.25 * args.clock_mhz:
+        print(f"[fpga] WARNING: SCK closes at {sck_fmax:.2f} MHz only: run the link no faster")
 
 
 def main():

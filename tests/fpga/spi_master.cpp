@@ -23,25 +23,35 @@ Board::Board(int rand_reset, int seed) : context_(std::make_unique<VerilatedCont
   top_ = std::make_unique<Vlw_ice40_top>(context_.get(), "lw_ice40_top");
   top_->clk_i = 0;
   top_->btn_ni = 1;
+  // CS starts low and rises during reset: on the chip CS high clears the
+  // slave's SCK-domain state as a level, but a simulated clear acts only on
+  // its edge.
+  set_pins(false, false, false);
+  tick();
   set_pins(true, false, false);
-  top_->eval();
   for (int i = 0; i < kResetClocks; ++i) tick();
 }
 
 Board::~Board() { top_->final(); }
 
-void Board::tick() {
-  top_->clk_i = 1;
-  top_->eval();
-  top_->clk_i = 0;
-  top_->eval();
-  ++cycles_;
+void Board::advance(int64_t ps) {
+  const int64_t end = now_ + ps;
+  while (next_edge_ <= end) {
+    now_ = next_edge_;
+    clk_ = !clk_;
+    top_->clk_i = clk_;
+    top_->eval();
+    if (clk_) ++cycles_;
+    next_edge_ += clk_ ? kClockPs / 2 : kClockPs - kClockPs / 2;
+  }
+  now_ = end;
 }
 
 void Board::set_pins(bool cs_n, bool sck, bool mosi) {
   top_->spi_cs_ni = cs_n;
   top_->spi_sck_i = sck;
   top_->spi_mosi_i = mosi;
+  top_->eval();
 }
 
 bool Board::miso() const { return top_->spi_miso_o != 0; }
@@ -51,17 +61,17 @@ bool Board::led_green_on() const { return top_->led_green_no == 0; }
 
 SpiMaster::SpiMaster(Board& board, const SpiTiming& timing)
     : board_(board), timing_(timing), rng_(timing.seed), flip_rng_(1) {
-  if (timing.half_min < 2 || timing.half_max < timing.half_min)
-    throw std::invalid_argument("SpiTiming: need 2 <= half_min <= half_max (SCK at most clk/4)");
+  // The slave's limits (rtl/fpga/README.md): SCK at most 1.25 clk, CS set up
+  // a clock before SCK, and high 8 clocks between frames.
+  if (timing.half_min < SpiTiming{}.half_min || timing.half_max < timing.half_min)
+    throw std::invalid_argument("SpiTiming: need 16667 ps <= half_min <= half_max (SCK at most 1.25 clk)");
+  if (timing.cs_setup < kClocksPs(1) || timing.cs_hold < 0 || timing.cs_idle < kClocksPs(8))
+    throw std::invalid_argument("SpiTiming: need cs_setup >= 1 clock, cs_hold >= 0 and cs_idle >= 8 clocks");
 }
 
-void SpiMaster::wait(int clocks) {
-  for (int i = 0; i < clocks; ++i) board_.tick();
-}
-
-int SpiMaster::half() {
+int64_t SpiMaster::half() {
   if (timing_.half_max == timing_.half_min) return timing_.half_min;
-  return std::uniform_int_distribution<int>(timing_.half_min, timing_.half_max)(rng_);
+  return std::uniform_int_distribution<int64_t>(timing_.half_min, timing_.half_max)(rng_);
 }
 
 void SpiMaster::set_flips(const BitFlips& flips) {
@@ -99,22 +109,23 @@ std::vector<uint8_t> SpiMaster::transfer_bits(std::span<const uint8_t> mosi, siz
   const auto bit_of = [&](size_t i) { return static_cast<bool>(out[i]); };
   std::vector<uint8_t> miso((bits + 7) / 8, 0);
   board_.set_pins(false, false, bits > 0 && bit_of(0));
-  wait(timing_.cs_setup);
+  board_.advance(timing_.cs_setup);
   for (size_t i = 0; i < bits; ++i) {
     if (i > 0) {
       // Mode 0: MOSI changes with the falling edge, half a period before the
       // rise that samples it.
       board_.set_pins(false, false, bit_of(i));
-      wait(half());
+      board_.advance(half());
     }
-    board_.set_pins(false, true, bit_of(i));
+    // MISO as it stood before the rise (the slave moves it on the fall).
     if (board_.miso() != in_flip[i]) miso[i / 8] |= static_cast<uint8_t>(0x80u >> (i % 8));
-    wait(half());
+    board_.set_pins(false, true, bit_of(i));
+    board_.advance(half());
   }
   board_.set_pins(false, false, false);
-  wait(timing_.cs_hold);
+  board_.advance(timing_.cs_hold);
   board_.set_pins(true, false, false);
-  wait(timing_.cs_idle);
+  board_.advance(timing_.cs_idle);
   bits_ += bits;
   return miso;
 }
@@ -177,7 +188,8 @@ std::vector<uint8_t> SpiLink::read_frame(uint32_t addr, int count, bool half, bo
   std::vector<uint8_t> f;
   put_header(f, command(true, half, fixed), addr, count);
   put_crc(f);
-  f.push_back(0);  // the ack on MISO while the slave fetches the first word
+  f.push_back(0);  // the ack on MISO
+  f.push_back(0);  // a pad byte while the slave fetches the first word
   f.resize(f.size() + static_cast<size_t>(count + extra_words) * (half ? 2 : 4) + 2, 0);
   return f;
 }
@@ -249,13 +261,13 @@ void SpiLink::write32(uint32_t addr, std::span<const uint32_t> words, bool fixed
 void SpiLink::write16(uint32_t addr, std::span<const uint32_t> words, bool fixed) { write(addr, words, true, fixed); }
 
 std::vector<uint32_t> SpiLink::read(uint32_t addr, int count, bool half, bool fixed) {
-  // Bursts of kMaxBurst words keep every MISO frame short enough for the
+  // Bursts of kMaxRead words keep every MISO frame short enough for the
   // CRC's Hamming distance of 4 (rtl/fpga/README.md).
   std::vector<uint32_t> out;
   out.reserve(static_cast<size_t>(count));
   const size_t size = half ? 2 : 4;
   while (count > 0) {
-    const int n = std::min(count, frame::kMaxBurst);
+    const int n = std::min(count, frame::kMaxRead);
     const auto f = read_frame(addr, n, half, fixed);
     const size_t end = frame::kReadData + static_cast<size_t>(n) * size;
     std::string last;

@@ -21,10 +21,13 @@ class Vlw_ice40_top;
 
 namespace lockworm::fpga {
 
-// The verilated board, clocked one system clock at a time. The SPI pins are
-// inputs set between clocks, as an asynchronous master's would be sampled.
+// The verilated board on a time axis in picoseconds: its system clock runs
+// at 24 MHz (the PLL's clock), and the SPI pins change at any instant in
+// between, as an asynchronous master's would. SCK clocks the slave's own
+// domain, so every pin change is evaluated at once.
 class Board {
  public:
+  static constexpr int64_t kClockPs = 41'666;  // 24 MHz
   // rand_reset as Verilator's +verilator+rand+reset+N (0 zeros, 1 ones,
   // 2 random) for every bit the RTL does not reset.
   explicit Board(int rand_reset = 0, int seed = 1);
@@ -32,8 +35,10 @@ class Board {
   Board(const Board&) = delete;
   Board& operator=(const Board&) = delete;
 
-  void tick();
+  void advance(int64_t ps);  // runs the system clock's edges in the next ps
+  void tick() { advance(kClockPs); }
   uint64_t cycles() const { return cycles_; }
+  int64_t now_ps() const { return now_; }
 
   void set_pins(bool cs_n, bool sck, bool mosi);
   bool miso() const;
@@ -45,17 +50,22 @@ class Board {
   std::unique_ptr<VerilatedContext> context_;
   std::unique_ptr<Vlw_ice40_top> top_;
   uint64_t cycles_ = 0;
+  int64_t now_ = 0;
+  int64_t next_edge_ = kClockPs / 2;
+  bool clk_ = false;
 };
 
-// Mode 0 timing in system clocks. The slave needs each SCK half period to be
-// at least 2 clocks (SCK <= clk/4); half periods are drawn from
-// [half_min, half_max] to mimic a master whose clock is not locked to ours.
+// Mode 0 timing in picoseconds. The slave needs each SCK half period to be
+// at least 0.4 system clocks (SCK <= 1.25 clk, 30 MHz at 24 MHz); half
+// periods are drawn from [half_min, half_max] to mimic a master whose clock
+// is not locked to ours.
+inline constexpr int64_t kClocksPs(double clocks) { return static_cast<int64_t>(clocks * Board::kClockPs); }
 struct SpiTiming {
-  int half_min = 2;
-  int half_max = 2;
-  int cs_setup = 2;  // CS fall to the first SCK rise
-  int cs_hold = 2;   // last SCK fall to CS rise
-  int cs_idle = 2;   // CS high between transactions
+  int64_t half_min = 16'667;  // SCK at 30 MHz, the slave's limit at 24 MHz
+  int64_t half_max = 16'667;
+  int64_t cs_setup = kClocksPs(1);  // CS fall to the first SCK rise
+  int64_t cs_hold = kClocksPs(1);   // last SCK fall to CS rise
+  int64_t cs_idle = kClocksPs(8);   // CS high between transactions
   uint32_t seed = 1;
 };
 
@@ -81,15 +91,14 @@ class SpiMaster {
   std::vector<uint8_t> transfer_bits(std::span<const uint8_t> mosi, size_t bits);
   uint64_t bits_sent() const { return bits_; }
   // Holds CS high this many more system clocks.
-  void idle(int clocks) { wait(clocks); }
+  void idle(int clocks) { board_.advance(kClocksPs(clocks)); }
 
   void set_flips(const BitFlips& flips);
   uint64_t mosi_flips() const { return mosi_flips_; }
   uint64_t miso_flips() const { return miso_flips_; }
 
  private:
-  void wait(int clocks);
-  int half();
+  int64_t half();
   bool flip(std::bernoulli_distribution& d);
 
   Board& board_;
@@ -126,12 +135,13 @@ namespace frame {
 inline constexpr uint8_t kAckOk = 0x3C;   // a write's CRC (a read's header CRC) checked
 inline constexpr uint8_t kAckBad = 0xC3;  // it did not: the frame is refused
 inline constexpr int kMaxBurst = 64;      // words per write frame (the slave's buffer)
+inline constexpr int kMaxRead = 128;      // words per read frame (the host's choice, README)
 inline constexpr size_t kReadAck = 8;     // MISO index of a read's ack byte
-inline constexpr size_t kReadData = 9;    // MISO index of its first data byte
+inline constexpr size_t kReadData = 10;   // MISO index of its first data byte, after a pad byte
 inline constexpr size_t kPollBytes = 4;   // no-op, then status, write counter, CRC
 // CS high after a write frame of n words, in system clocks, while the slave
-// replays the words into the engine.
-inline constexpr int commit_clocks(int n) { return n + 8; }
+// closes the frame and replays the words into the engine.
+inline constexpr int commit_clocks(int n) { return n + 12; }
 }  // namespace frame
 
 // The link stayed broken: the message names the transaction and how many

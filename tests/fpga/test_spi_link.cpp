@@ -197,13 +197,66 @@ TEST_P(SpiLinkEquivalence, ConfigureAndStepMatchHlsModel) {
 INSTANTIATE_TEST_SUITE_P(
     Timings, SpiLinkEquivalence,
     ::testing::Values(
-        // SCK at its limit, clk/4, with the shortest CS setup the slave allows.
-        LinkCase{"fastest", 11, 0, SpiTiming{2, 2, 1, 1, 2, 1}},
-        // A master whose clock drifts against ours: half periods of 2 to 5
-        // clocks; unreset state random.
-        LinkCase{"jittered", 23, 2, SpiTiming{2, 5, 3, 2, 3, 5}},
-        LinkCase{"all_ones", 37, 1, SpiTiming{3, 3, 2, 2, 4, 9}}),
+        // SCK at its limit, 1.25 clk (30 MHz), with the shortest CS setup,
+        // hold and idle times the slave allows.
+        LinkCase{"fastest", 11, 0, SpiTiming{16'667, 16'667, kClocksPs(1), 0, kClocksPs(8), 1}},
+        // A master whose clock drifts against ours: half periods of 0.4 to
+        // 2.5 clocks (30 to 4.8 MHz); unreset state random.
+        LinkCase{"jittered", 23, 2, SpiTiming{16'667, 104'167, kClocksPs(3), kClocksPs(2), kClocksPs(10), 5}},
+        // A slow master (2 MHz): a byte's toggles cross long before MISO
+        // loads the next byte, the other end of the hand-over's timing.
+        LinkCase{"slow_all_ones", 37, 1, SpiTiming{250'000, 250'000, kClocksPs(2), kClocksPs(2), kClocksPs(12), 9}}),
     [](const ::testing::TestParamInfo<LinkCase>& info) { return info.param.name; });
+
+// One closed-loop step at the full connectome's sizes (rtl/fpga/README.md,
+// "SPI time per neural step"): 20 sensory inputs in as one 16-bit burst, the
+// start, the poll, the 95 theta words out as one read, at the slave's fastest
+// SCK. The time is the board's simulated time, so it is a property of the
+// protocol and the timing, not of this machine; theta must match the model.
+TEST(SpiLink, ClosedLoopStepTrafficAtFullSpeed) {
+  constexpr int kInputs = 20, kMuscles = 95;
+  Image im = random_image(77, kInputs, kMuscles, 3);
+  const Writes writes = hls::configuration_writes(*im.config, *im.state);
+  hls::HlsHostPort model;
+  for (const auto& [a, d] : writes) model.write(a, d);
+  Board board;
+  SpiMaster master(board);  // SCK 30 MHz, the shortest CS times
+  SpiLink link(master);
+  SpiHostPort port(link);
+  link.write_all(writes);
+
+  std::vector<uint32_t> in;
+  for (int k = 0; k < kInputs; ++k) in.push_back(static_cast<uint16_t>(q(1.0 + k, hls::kVFrac)));
+  for (int k = 0; k < kInputs; ++k) model.write(address(hls::kRegionIExt, static_cast<uint32_t>(k)), in[static_cast<size_t>(k)]);
+  model.step();
+
+  const int64_t t0 = board.now_ps();
+  const uint64_t bits0 = master.bits_sent();
+  link.write16(address(hls::kRegionIExt, 0), in);
+  link.write16(kCtrl, std::vector<uint32_t>{1u});
+  const int64_t t_started = board.now_ps();
+  const uint64_t bits_in = master.bits_sent() - bits0;
+  while ((link.poll() & (status::kBusy | status::kDone)) != status::kDone) {
+  }
+  const int64_t t_done = board.now_ps();
+  const uint64_t bits_polls = master.bits_sent() - bits0 - bits_in;
+  const auto theta = link.read16(address(hls::kRegionTheta, 0), kMuscles);
+  const int64_t t_end = board.now_ps();
+  const uint64_t bits_out = master.bits_sent() - bits0 - bits_in - bits_polls;
+  for (int m = 0; m < kMuscles; ++m)
+    ASSERT_EQ(theta[static_cast<size_t>(m)], model.read(address(hls::kRegionTheta, static_cast<uint32_t>(m)))) << "theta[" << m << "]";
+  EXPECT_EQ(link.retries(), 0u);
+  // The frames' sizes as rtl/fpga/README.md counts them: a write is 6 header
+  // bytes, its words, 2 CRC bytes and the ack; a read 8 header bytes, the
+  // ack, a pad byte, its words and 2 CRC bytes.
+  EXPECT_EQ(bits_in, 8u * ((6 + 2 * kInputs + 3) + (6 + 2 + 3)));
+  EXPECT_EQ(bits_out, 8u * (10 + 2 * kMuscles + 2));
+  const double spi_us = static_cast<double>((t_started - t0) + (t_end - t_done)) * 1e-6;
+  std::printf("[ spi ] closed-loop step at SCK 30 MHz, clk 24 MHz: %llu bytes in, %llu out, %llu of polls; "
+              "%.1f us of SPI besides the polls\n",
+              static_cast<unsigned long long>(bits_in / 8), static_cast<unsigned long long>(bits_out / 8),
+              static_cast<unsigned long long>(bits_polls / 8), spi_us);
+}
 
 // Accesses the engine refuses while a step runs, seen over SPI: the status
 // byte shows busy, register reads still answer, memory reads return 0 and
@@ -494,7 +547,7 @@ LoopTrace run_loop(uint32_t seed, const BitFlips* flips, int steps) {
   hls::HlsHostPort model;
   for (const auto& [a, d] : writes) model.write(a, d);
   Board board(0, static_cast<int>(seed));
-  SpiMaster master(board, SpiTiming{2, 3, 2, 2, 2, seed});
+  SpiMaster master(board, SpiTiming{16'667, 25'000, kClocksPs(2), kClocksPs(2), kClocksPs(8), seed});
   if (flips) master.set_flips(*flips);
   SpiLink link(master);
   SpiHostPort port(link);
