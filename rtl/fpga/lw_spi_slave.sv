@@ -124,8 +124,10 @@ module lw_spi_slave #(
   // Toggled when a byte starts and when it is complete. They, and the byte
   // they announce, outlive CS: the last byte is read after CS has risen.
   // No reset: the system clock's domain follows the toggles through reset,
-  // so only changes after it count.
-  logic start_t_q, done_t_q, rx_zero_q;
+  // so only changes after it count. The toggles power up as zero (as iCE40
+  // flops do); a four-state simulator would otherwise toggle X forever.
+  logic start_t_q = 1'b0, done_t_q = 1'b0;
+  logic rx_zero_q;
   logic [7:0] rx_byte_q;
   always_ff @(posedge spi_sck_i) begin
     if (!spi_cs_ni) begin

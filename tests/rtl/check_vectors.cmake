@@ -13,12 +13,9 @@
 #              contain, and yosys's stat report to print
 
 cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/icarus.cmake)
 
-foreach(var GENERATOR SUITE WORK IVERILOG VVP SIM SOURCES INCLUDE)
-  if(NOT DEFINED ${var})
-    message(FATAL_ERROR "check_vectors.cmake: -D${var}=... is required")
-  endif()
-endforeach()
+lockworm_require_args(check_vectors.cmake GENERATOR SUITE WORK IVERILOG VVP SIM SOURCES INCLUDE)
 string(REPLACE "|" ";" sources "${SOURCES}")
 string(REPLACE "|" ";" defines "${DEFINES}")
 string(REPLACE "|" ";" require_cells "${REQUIRE_CELLS}")
@@ -54,23 +51,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${GENERATOR} ${SUITE} failed (${rc})")
 endif()
 
-set(define_args "")
-foreach(d IN LISTS defines)
-  list(APPEND define_args "-D${d}")
-endforeach()
-execute_process(
-  COMMAND "${IVERILOG}" -g2012 -I "${INCLUDE}" ${define_args} -o "${WORK}/bench.vvp" ${sources}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE log)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "iverilog failed (${rc}):\n${log}")
-endif()
-# Icarus 11 states two known limitations on every compile (DESIGN.md, tool
-# notes); anything else it says is news and is shown.
-string(REGEX REPLACE "[^\n]*(sorry: constant selects in always_|Case unique/unique0 qualities are ignored)[^\n]*\n?" ""
-       unexpected "${log}")
-if(NOT unexpected STREQUAL "")
-  message(STATUS "iverilog says:\n${unexpected}")
-endif()
+lockworm_icarus_compile("${IVERILOG}" "${INCLUDE}" "" "${defines}" "${sources}" "${WORK}/bench.vvp")
 
 function(first_difference a b out)
   file(STRINGS "${a}" la)
