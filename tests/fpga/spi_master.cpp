@@ -65,7 +65,7 @@ SpiMaster::SpiMaster(Board& board, const SpiTiming& timing)
   // a clock before SCK, and high 8 clocks between frames.
   if (timing.half_min < SpiTiming{}.half_min || timing.half_max < timing.half_min)
     throw std::invalid_argument("SpiTiming: need 16667 ps <= half_min <= half_max (SCK at most 1.25 clk)");
-  if (timing.cs_setup < kClocksPs(1) || timing.cs_hold < 0 || timing.cs_idle < kClocksPs(8))
+  if (timing.cs_setup < clocks_ps(1) || timing.cs_hold < 0 || timing.cs_idle < clocks_ps(8))
     throw std::invalid_argument("SpiTiming: need cs_setup >= 1 clock, cs_hold >= 0 and cs_idle >= 8 clocks");
 }
 
@@ -261,8 +261,9 @@ void SpiLink::write32(uint32_t addr, std::span<const uint32_t> words, bool fixed
 void SpiLink::write16(uint32_t addr, std::span<const uint32_t> words, bool fixed) { write(addr, words, true, fixed); }
 
 std::vector<uint32_t> SpiLink::read(uint32_t addr, int count, bool half, bool fixed) {
-  // Bursts of kMaxRead words keep every MISO frame short enough for the
-  // CRC's Hamming distance of 4 (rtl/fpga/README.md).
+  // Reads of at most kMaxRead words: far inside the length over which the
+  // CRC keeps Hamming distance 4, and short enough that a frame hit by a bit
+  // error is cheap to send again (rtl/fpga/README.md).
   std::vector<uint32_t> out;
   out.reserve(static_cast<size_t>(count));
   const size_t size = half ? 2 : 4;

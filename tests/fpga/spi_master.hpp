@@ -55,17 +55,19 @@ class Board {
   bool clk_ = false;
 };
 
+// A number of system clocks in picoseconds.
+inline constexpr int64_t clocks_ps(double clocks) { return static_cast<int64_t>(clocks * Board::kClockPs); }
+
 // Mode 0 timing in picoseconds. The slave needs each SCK half period to be
 // at least 0.4 system clocks (SCK <= 1.25 clk, 30 MHz at 24 MHz); half
 // periods are drawn from [half_min, half_max] to mimic a master whose clock
 // is not locked to ours.
-inline constexpr int64_t kClocksPs(double clocks) { return static_cast<int64_t>(clocks * Board::kClockPs); }
 struct SpiTiming {
   int64_t half_min = 16'667;  // SCK at 30 MHz, the slave's limit at 24 MHz
   int64_t half_max = 16'667;
-  int64_t cs_setup = kClocksPs(1);  // CS fall to the first SCK rise
-  int64_t cs_hold = kClocksPs(1);   // last SCK fall to CS rise
-  int64_t cs_idle = kClocksPs(8);   // CS high between transactions
+  int64_t cs_setup = clocks_ps(1);  // CS fall to the first SCK rise
+  int64_t cs_hold = clocks_ps(1);   // last SCK fall to CS rise
+  int64_t cs_idle = clocks_ps(8);   // CS high between transactions
   uint32_t seed = 1;
 };
 
@@ -91,7 +93,7 @@ class SpiMaster {
   std::vector<uint8_t> transfer_bits(std::span<const uint8_t> mosi, size_t bits);
   uint64_t bits_sent() const { return bits_; }
   // Holds CS high this many more system clocks.
-  void idle(int clocks) { board_.advance(kClocksPs(clocks)); }
+  void idle(int clocks) { board_.advance(clocks_ps(clocks)); }
 
   void set_flips(const BitFlips& flips);
   uint64_t mosi_flips() const { return mosi_flips_; }

@@ -199,13 +199,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         // SCK at its limit, 1.25 clk (30 MHz), with the shortest CS setup,
         // hold and idle times the slave allows.
-        LinkCase{"fastest", 11, 0, SpiTiming{16'667, 16'667, kClocksPs(1), 0, kClocksPs(8), 1}},
+        LinkCase{"fastest", 11, 0, SpiTiming{16'667, 16'667, clocks_ps(1), 0, clocks_ps(8), 1}},
         // A master whose clock drifts against ours: half periods of 0.4 to
         // 2.5 clocks (30 to 4.8 MHz); unreset state random.
-        LinkCase{"jittered", 23, 2, SpiTiming{16'667, 104'167, kClocksPs(3), kClocksPs(2), kClocksPs(10), 5}},
+        LinkCase{"jittered", 23, 2, SpiTiming{16'667, 104'167, clocks_ps(3), clocks_ps(2), clocks_ps(10), 5}},
         // A slow master (2 MHz): a byte's toggles cross long before MISO
         // loads the next byte, the other end of the hand-over's timing.
-        LinkCase{"slow_all_ones", 37, 1, SpiTiming{250'000, 250'000, kClocksPs(2), kClocksPs(2), kClocksPs(12), 9}}),
+        LinkCase{"slow_all_ones", 37, 1, SpiTiming{250'000, 250'000, clocks_ps(2), clocks_ps(2), clocks_ps(12), 9}}),
     [](const ::testing::TestParamInfo<LinkCase>& info) { return info.param.name; });
 
 // One closed-loop step at the full connectome's sizes (rtl/fpga/README.md,
@@ -547,7 +547,7 @@ LoopTrace run_loop(uint32_t seed, const BitFlips* flips, int steps) {
   hls::HlsHostPort model;
   for (const auto& [a, d] : writes) model.write(a, d);
   Board board(0, static_cast<int>(seed));
-  SpiMaster master(board, SpiTiming{16'667, 25'000, kClocksPs(2), kClocksPs(2), kClocksPs(8), seed});
+  SpiMaster master(board, SpiTiming{16'667, 25'000, clocks_ps(2), clocks_ps(2), clocks_ps(8), seed});
   if (flips) master.set_flips(*flips);
   SpiLink link(master);
   SpiHostPort port(link);
