@@ -5,7 +5,8 @@
 // back on MISO. The protocol is specified in rtl/fpga/README.md.
 //
 // Two clock domains, so that SCK is not limited by oversampling (which
-// allowed at most clk/4) but may run a little faster than clk itself:
+// allowed at most clk/4) but may run a little faster than clk itself (up to
+// 1.25 clk; the README counts why):
 // - SCK's own domain shifts bits: MOSI into bytes at each rise, MISO out of
 //   a shift register at each fall, both CRCs a bit at a time. CS high clears
 //   it at once, so a frame starts clean however soon SCK follows CS.
