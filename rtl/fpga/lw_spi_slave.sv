@@ -157,9 +157,10 @@ module lw_spi_slave #(
   assign spi_miso_o = tx_q[15];
 
   // ======== the system clock's domain ========
-  // CS: two synchroniser flops, then two more, so that a frame is closed
-  // only after the toggles of its last byte (which precede CS's rise by at
-  // least one clock) have crossed.
+  // CS: two synchroniser flops, two more and one to find its rise, so that
+  // a frame is closed only after the toggles of its last byte (which precede
+  // CS's rise by at least one clock) have crossed. The toggles' synchronisers
+  // need no reset: they follow the toggles through reset.
   logic [4:0] cs_q;
   logic [2:0] start_s, done_s;
   always_ff @(posedge clk_i) begin

@@ -58,22 +58,24 @@ module tb_spi_slave;
   logic [7:0] tx [1100];
   logic [7:0] rx [1100];
 
+  // CRC-16/CCITT-FALSE, one byte.
+  function automatic logic [15:0] crc_byte(input logic [15:0] c, input logic [7:0] b);
+    c = c ^ {b, 8'd0};
+    for (int k = 0; k < 8; ++k) c = c[15] ? {c[14:0], 1'b0} ^ 16'h1021 : {c[14:0], 1'b0};
+    return c;
+  endfunction
+
+  // The CRC of rx[0..n-1].
   function automatic logic [15:0] crc16(input int n);
     logic [15:0] c = 16'hFFFF;
-    for (int i = 0; i < n; ++i) begin
-      c = c ^ {rx[i], 8'd0};
-      for (int k = 0; k < 8; ++k) c = c[15] ? {c[14:0], 1'b0} ^ 16'h1021 : {c[14:0], 1'b0};
-    end
+    for (int i = 0; i < n; ++i) c = crc_byte(c, rx[i]);
     return c;
   endfunction
 
   // The CRC of tx[0..n-1], appended at tx[n], tx[n+1].
   task automatic put_crc(input int n);
     logic [15:0] c = 16'hFFFF;
-    for (int i = 0; i < n; ++i) begin
-      c = c ^ {tx[i], 8'd0};
-      for (int k = 0; k < 8; ++k) c = c[15] ? {c[14:0], 1'b0} ^ 16'h1021 : {c[14:0], 1'b0};
-    end
+    for (int i = 0; i < n; ++i) c = crc_byte(c, tx[i]);
     tx[n] = c[15:8];
     tx[n + 1] = c[7:0];
   endtask
