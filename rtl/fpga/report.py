@@ -114,10 +114,13 @@ def critical_path(pnr):
     }
 
 
+# The fastest SCK the SPI slave's protocol allows, per system clock (README).
+SCK_PER_CLOCK = 1.25
+
+
 def spi_budget(clock_mhz, neurons_in, muscles, compute_cycles, sck_fmax_mhz=None):
-    # The slave's protocol allows SCK <= 1.25 clk (README); its SCK-clocked
-    # shifters must also close timing at that rate.
-    sck_mhz = clock_mhz * 1.25
+    # The protocol's limit, and no faster than the SCK-clocked shifters close.
+    sck_mhz = clock_mhz * SCK_PER_CLOCK
     if sck_fmax_mhz is not None:
         sck_mhz = min(sck_mhz, sck_fmax_mhz)
     # Frames with their CRC (rtl/fpga/README.md): a write is command, 3
@@ -204,7 +207,7 @@ def cmd_report(args):
             "meets_target": fmax >= args.target_mhz,
             "meets_system_clock": fmax >= args.clock_mhz,
             "sck_fmax_mhz": None if sck_fmax is None else round(sck_fmax, 2),
-            "sck_limit_mhz": 1.25 * args.clock_mhz,
+            "sck_limit_mhz": SCK_PER_CLOCK * args.clock_mhz,
             "critical_path": critical_path(pnr),
         },
         "neural_step": {
@@ -229,7 +232,7 @@ def cmd_report(args):
           f"full-connectome step at most {cycles} cycles = {cycles / fmax:.0f} us at fmax")
     spi = report["closed_loop_spi"]
     if sck_fmax is not None:
-        print(f"[fpga] SCK fmax {sck_fmax:.2f} MHz (the link allows {1.25 * args.clock_mhz:g}); one closed-loop step: "
+        print(f"[fpga] SCK fmax {sck_fmax:.2f} MHz (the link allows {SCK_PER_CLOCK * args.clock_mhz:g}); one closed-loop step: "
               f"{spi['spi_us_burst_inputs']} us of SPI at {spi['sck_mhz']:g} MHz, {spi['compute_us']} us of compute")
     print(f"[fpga] report: {args.out}")
     if fmax < args.clock_mhz:
@@ -237,7 +240,7 @@ def cmd_report(args):
                  "this bitstream would not work")
     if fmax < args.target_mhz:
         print(f"[fpga] WARNING: timing target {args.target_mhz} MHz missed (see timing.critical_path)")
-    if sck_fmax is not None and sck_fmax < 1.25 * args.clock_mhz:
+    if sck_fmax is not None and sck_fmax < SCK_PER_CLOCK * args.clock_mhz:
         print(f"[fpga] WARNING: SCK closes at {sck_fmax:.2f} MHz only: run the link no faster")
 
 
