@@ -205,7 +205,7 @@ Corotation corotate(const Mat3& F, bool want_m) {
 
 // corotate(F[g], false).R for each of an element's Gauss points, the
 // Newton iterations interleaved (newton_polar): the same rotations.
-void corotate_rotations(const std::array<Mat3, 8>& F, GaussRotations& R) {
+void corotate_rotations(const std::array<Mat3, 8>& F, std::array<Mat3, 8>& R) {
   std::array<bool, 8> gate, ok;
   for (std::size_t g = 0; g < 8; ++g) gate[g] = polar_gate(F[g]);
   newton_polar(F, gate, R, ok);
@@ -322,22 +322,25 @@ HexElement make_hex_element(std::array<int, 8> nodes, const VecX& rest_positions
   return e;
 }
 
-double hex_energy(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, const GaussRotations* known,
-                  GaussRotations* found) {
+double hex_energy(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, const GaussFrames* known,
+                  GaussFrames* found) {
   if (mode == FemMode::off) return 0.0;
-  const Mat38 X = gather(e.nodes, x);
-  std::array<Mat3, 8> F;
-  for (std::size_t g = 0; g < 8; ++g) F[g] = X * e.grad_n[g];
   double energy = 0.0;
   if (mode != FemMode::corotational) {
-    for (std::size_t g = 0; g < 8; ++g) energy += e.weight[g] * energy_density(mode, lame, F[g]);
+    const Mat38 X = gather(e.nodes, x);
+    for (std::size_t g = 0; g < 8; ++g) energy += e.weight[g] * energy_density(mode, lame, X * e.grad_n[g]);
     return energy;
   }
-  GaussRotations computed;
-  if (!known) corotate_rotations(F, computed);
-  const GaussRotations& R = known ? *known : computed;
-  if (found) *found = R;
-  for (std::size_t g = 0; g < 8; ++g) energy += e.weight[g] * corotated_energy_density(lame, F[g], R[g]);
+  GaussFrames computed;
+  if (!known) {
+    const Mat38 X = gather(e.nodes, x);
+    for (std::size_t g = 0; g < 8; ++g) computed.F[g] = X * e.grad_n[g];
+    corotate_rotations(computed.F, computed.R);
+  }
+  const GaussFrames& frames = known ? *known : computed;
+  if (found) *found = frames;
+  for (std::size_t g = 0; g < 8; ++g)
+    energy += e.weight[g] * corotated_energy_density(lame, frames.F[g], frames.R[g]);
   return energy;
 }
 
@@ -390,10 +393,10 @@ void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Ma
     const Mat83& G = e.grad_n[g];
     Mat38 Ht = G.transpose();  // columns h_a
     if (mode == FemMode::corotational) {
-      const Mat3 F = X * G;
-      const Corotation c = rotations ? (*rotations)[static_cast<std::size_t>(g)] : corotate(F, full);
+      const Corotation c = rotations ? (*rotations)[static_cast<std::size_t>(g)] : corotate(X * G, full);
       Ht = c.R * Ht;
       if (full) {
+        const Mat3 F = X * G;
         const double coef = lambda * ((c.R.transpose() * F).trace() - 3.0) - 2.0 * mu;
         for (int j = 0; j < 3; ++j) {
           const Mat38 cross = -skew(c.B.col(j)) * Ht;  // columns h_a x b_j
@@ -444,13 +447,13 @@ void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, cons
 }
 
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, Triplets& stiffness, const GaussRotations* known) {
+                                 VecX& f, Triplets& stiffness, const GaussFrames* known) {
   TripletBlocks blocks(stiffness);
   hex_add_force_and_stiffness(e, mode, lame, x, exact, f, blocks, known);
 }
 
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, JacobianBlocks& stiffness, const GaussRotations* known) {
+                                 VecX& f, JacobianBlocks& stiffness, const GaussFrames* known) {
   if (mode == FemMode::off) return;
   if (mode != FemMode::corotational) {
     hex_add_force(e, mode, lame, x, f);
@@ -463,13 +466,15 @@ void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& 
   const Mat38 X = gather(e.nodes, x);
   std::array<Corotation, 8> rotations;
   Mat38 fe = Mat38::Zero();
+  const bool reuse = known && !full;
   for (int g = 0; g < 8; ++g) {
-    const Mat3 F = X * e.grad_n[g];
-    if (known && !full)
-      rotations[static_cast<std::size_t>(g)].R = (*known)[static_cast<std::size_t>(g)];
+    const std::size_t gi = static_cast<std::size_t>(g);
+    const Mat3 F = reuse ? known->F[gi] : Mat3(X * e.grad_n[g]);
+    if (reuse)
+      rotations[gi].R = known->R[gi];
     else
-      rotations[static_cast<std::size_t>(g)] = corotate(F, full);
-    const Mat3 P = corotated_piola(lame, F, rotations[static_cast<std::size_t>(g)].R);
+      rotations[gi] = corotate(F, full);
+    const Mat3 P = corotated_piola(lame, F, rotations[gi].R);
     fe.noalias() -= (e.weight[g] * P) * e.grad_n[g].transpose();
   }
   for (int a = 0; a < 8; ++a) f.segment<3>(3 * e.nodes[a]) += fe.col(a);

@@ -43,17 +43,21 @@ struct HexElement {
 // std::invalid_argument.
 HexElement make_hex_element(std::array<int, 8> nodes, const VecX& rest_positions);
 
-// The rotation R of each Gauss point's polar decomposition F = R S: the
-// corotational law's costly part. The energy can hand back the rotations it
-// found at x, so that the force and stiffness at the same x (the next implicit
-// step starts where the last one's energy guard looked) reuse them; the
-// numbers are the same as computing them again.
-using GaussRotations = std::array<Mat3, 8>;
+// Each Gauss point's deformation gradient F and the rotation R of its polar
+// decomposition F = R S, R being the corotational law's costly part. The
+// energy can hand back what it found at x, so that the force and stiffness
+// at the same x (the next implicit step starts where the last one's energy
+// guard looked) reuse both; the numbers are the same as computing them
+// again.
+struct GaussFrames {
+  std::array<Mat3, 8> F;
+  std::array<Mat3, 8> R;
+};
 
-// With `known`, the corotational law uses those rotations (they must be the
-// ones at x); with `found`, it stores the rotations it used there.
+// With `known`, the corotational law uses those frames (they must be the
+// ones at x); with `found`, it stores the frames it used there.
 double hex_energy(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x,
-                  const GaussRotations* known = nullptr, GaussRotations* found = nullptr);
+                  const GaussFrames* known = nullptr, GaussFrames* found = nullptr);
 
 // f += -dE/dx for the element's nodes.
 void hex_add_force(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, VecX& f);
@@ -71,11 +75,11 @@ void hex_add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, cons
 
 // hex_add_force then hex_add_stiffness, the same results for less work (the
 // corotational law's polar decompositions are shared). With `known` (the
-// rotations at x, see hex_energy) and exact = false, none is computed.
+// frames at x, see hex_energy) and exact = false, none is computed.
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, Triplets& stiffness, const GaussRotations* known = nullptr);
+                                 VecX& f, Triplets& stiffness, const GaussFrames* known = nullptr);
 // The same with the stiffness as blocks, in the order the triplets get them.
 void hex_add_force_and_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const VecX& x, bool exact,
-                                 VecX& f, JacobianBlocks& stiffness, const GaussRotations* known = nullptr);
+                                 VecX& f, JacobianBlocks& stiffness, const GaussFrames* known = nullptr);
 
 }  // namespace lockworm::physics

@@ -132,7 +132,7 @@ void assemble_hex_forces(const Model& model, const VecX& x, VecX& force, Jacobia
   for (std::size_t k = 0; k < hexes.size(); ++k) {
     if (stiffness)
       hex_add_force_and_stiffness(hexes[k], p.fem, model.lame(), x, false, force, *stiffness,
-                                  known ? &known->rotations[k] : nullptr);
+                                  known ? &known->frames[k] : nullptr);
     else
       hex_add_force(hexes[k], p.fem, model.lame(), x, force);
   }
@@ -154,13 +154,13 @@ double potential_energy(const Model& model, const VecX& x, const VecX& theta, co
   }
   const std::vector<HexElement>& hexes = model.hexes();
   if (found) {
-    found->rotations.resize(hexes.size());
+    found->frames.resize(hexes.size());
     found->energy.resize(hexes.size());
   }
   for (std::size_t k = 0; k < hexes.size(); ++k) {
     const double hex =
         known ? known->energy[k]
-              : hex_energy(hexes[k], p.fem, model.lame(), x, nullptr, found ? &found->rotations[k] : nullptr);
+              : hex_energy(hexes[k], p.fem, model.lame(), x, nullptr, found ? &found->frames[k] : nullptr);
     if (found) found->energy[k] = hex;
     e += hex;
   }

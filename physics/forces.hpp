@@ -22,10 +22,10 @@ struct ForceAssembly {
 double spring_activation(const Model& model, const Spring& s, const VecX& theta);
 
 // What potential_energy found of the hex elements at some x, in the model's
-// element order: each one's Gauss-point rotations (GaussRotations in
-// fem.hpp) and its energy.
+// element order: each one's Gauss-point frames (GaussFrames in fem.hpp)
+// and its energy.
 struct HexStates {
-  std::vector<GaussRotations> rotations;
+  std::vector<GaussFrames> frames;
   std::vector<double> energy;
 };
 

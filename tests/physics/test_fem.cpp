@@ -433,11 +433,12 @@ TEST(FemDerivatives, CombinedForceAndStiffnessEqualSeparateCalls) {
         hex_add_force(s.e, mode, lame, s.x, f1);
         hex_add_stiffness(s.e, mode, lame, s.x, exact, t1);
         hex_add_force_and_stiffness(s.e, mode, lame, s.x, exact, f2, t2);
-        // The integrators also hand the rotations the energy found at x to
+        // The integrators also hand the frames the energy found at x to
         // the force and stiffness at the same x: the energy and every number
         // after it must not change.
-        GaussRotations found;
-        found.fill(Mat3::Constant(std::numeric_limits<double>::quiet_NaN()));
+        GaussFrames found;
+        found.F.fill(Mat3::Constant(std::numeric_limits<double>::quiet_NaN()));
+        found.R.fill(Mat3::Constant(std::numeric_limits<double>::quiet_NaN()));
         const double energy = hex_energy(s.e, mode, lame, s.x);
         const double energy_found = hex_energy(s.e, mode, lame, s.x, nullptr, &found);
         const double energy_known = hex_energy(s.e, mode, lame, s.x, &found);
