@@ -80,34 +80,80 @@ Mat3 cofactor(const Mat3& X) {
   return c;
 }
 
-// Scaled Newton iteration X <- (zeta X + X^-T / zeta) / 2 for the orthogonal
-// polar factor, on several matrices at once. Several times cheaper than a
-// 3x3 SVD and converges quadratically to machine precision; only used when
-// det F is comfortably positive, where that factor is the rotation we want.
-// Each matrix runs its own iterations, operation for operation as alone, so
-// each R is the same to the bit however many go together; together, their
-// passes are interleaved, so that the processor overlaps the chains of
-// divisions and square roots that bound one decomposition's speed. ok[p]
-// is false where det X stops being positive or the iteration does not
-// converge.
+// Where F is near a rotation, |F^T F - I| below 1/2 (so every singular
+// value lies between 0.70 and 1.23; every Gauss point of the swimming
+// connectome worm was, over 2 s), and det F > 0, the Newton-Schulz
+// iteration X <- X (3 I - X^T X) / 2 finds the orthogonal polar factor
+// with products alone: a singular value 1 + e goes to 1 - 3/2 e^2 + O(e^3),
+// so from e = 0.2 five passes reach round-off, each about 45 multiply-adds
+// against the Newton pass's 120 with its two square roots and two
+// divisions, whose latency bounded the Newton passes even interleaved
+// (bench speed, 2026-12-25: the water connectome's loop on hls 13 % faster).
+// It converges for singular values below sqrt 3, far outside the gate.
+constexpr double kSchulzMaxSq = 0.25;
+// |X^T X - I|^2 below this (|X^T X - I| < 1e-8, every singular value
+// within 5e-9 of 1): the next pass leaves at most about 4e-17, round-off.
+constexpr double kSchulzDoneSq = 1e-16;
+
+// Gates for the Newton path. Shape: det F against (|F|/sqrt 3)^3, which is 1
+// for a scaled rotation and tends to 0 as the element flattens; scale: keeps
+// tr(S) I - S far from the clamp below, so both paths give the same result.
+constexpr double kFastMinShape = 1e-2;
+constexpr double kFastMinNormSq = 3e-4;
+
+// Whether F is well enough shaped for the Newton iteration.
+bool polar_gate(const Mat3& F) {
+  const double norm_sq = F.squaredNorm();
+  const double scale = norm_sq / 3.0;
+  return norm_sq > kFastMinNormSq && F.determinant() > kFastMinShape * scale * std::sqrt(scale);
+}
+
+// The orthogonal polar factor of several matrices at once: Newton-Schulz
+// where F is near a rotation (above), else the scaled Newton iteration
+// X <- (zeta X + X^-T / zeta) / 2, several times cheaper than a 3x3 SVD and
+// quadratic to machine precision, where det F is comfortably positive
+// (polar_gate), so that the factor is the rotation we want. Each matrix
+// runs its own iterations, operation for operation as alone, so each R is
+// the same to the bit however many go together; together, their passes are
+// interleaved, so that the processor overlaps their chains of operations.
+// ok[p] is false where neither applies, det X stops being positive or the
+// iteration does not converge: the caller's SVD handles those.
 template <std::size_t N>
-void newton_polar(const std::array<Mat3, N>& F, const std::array<bool, N>& wanted, std::array<Mat3, N>& R,
-                  std::array<bool, N>& ok) {
+void polar_rotations(const std::array<Mat3, N>& F, std::array<Mat3, N>& R, std::array<bool, N>& ok) {
+  enum class Way { none, schulz, newton };  // none: not (or no longer) iterating
   std::array<Mat3, N> X = F;
   std::array<double, N> step;
-  std::array<bool, N> active = wanted;
+  std::array<Way, N> way;
   step.fill(1.0);
   ok.fill(false);
   std::size_t left = 0;
-  for (std::size_t p = 0; p < N; ++p) left += active[p] ? 1 : 0;
+  for (std::size_t p = 0; p < N; ++p) {
+    const bool near_rotation = (F[p].transpose() * F[p] - Mat3::Identity()).squaredNorm() < kSchulzMaxSq &&
+                               F[p].determinant() > 0.0;
+    way[p] = near_rotation ? Way::schulz : polar_gate(F[p]) ? Way::newton : Way::none;
+    left += way[p] == Way::none ? 0 : 1;
+  }
+  const auto done = [&](std::size_t p, bool converged) {
+    if (converged) R[p] = X[p];
+    ok[p] = converged;
+    way[p] = Way::none;
+    --left;
+  };
   for (int it = 0; it < 30 && left > 0; ++it)
     for (std::size_t p = 0; p < N; ++p) {
-      if (!active[p]) continue;
+      if (way[p] == Way::schulz) {
+        const Mat3 E = X[p].transpose() * X[p] - Mat3::Identity();
+        const double e_sq = E.squaredNorm();
+        const Mat3 next = X[p] - 0.5 * (X[p] * E);
+        X[p] = next;
+        if (e_sq < kSchulzDoneSq) done(p, true);
+        continue;
+      }
+      if (way[p] != Way::newton) continue;
       const Mat3 cof = cofactor(X[p]);  // X^-T = cof / det
       const double det = X[p].col(0).dot(cof.col(0));
       if (!(det > 0.0)) {
-        active[p] = false;
-        --left;
+        done(p, false);
         continue;
       }
       // Frobenius scaling speeds up the first steps; it must be switched
@@ -126,12 +172,7 @@ void newton_polar(const std::array<Mat3, N>& F, const std::array<bool, N>& wante
       // below double precision once step < 1e-8. Waiting for step itself to
       // vanish took one more iteration (4.9 a call on the crawling worm)
       // that changed nothing above round-off.
-      if (step[p] < 1e-8) {
-        R[p] = X[p];
-        ok[p] = true;
-        active[p] = false;
-        --left;
-      }
+      if (step[p] < 1e-8) done(p, true);
     }
 }
 
@@ -145,24 +186,11 @@ struct Corotation {
   Vec3 m;
 };
 
-// Gates for the Newton path. Shape: det F against (|F|/sqrt 3)^3, which is 1
-// for a scaled rotation and tends to 0 as the element flattens; scale: keeps
-// tr(S) I - S far from the clamp below, so both paths give the same result.
-constexpr double kFastMinShape = 1e-2;
-constexpr double kFastMinNormSq = 3e-4;
-
-// Whether F is well enough shaped for newton_polar.
-bool polar_gate(const Mat3& F) {
-  const double norm_sq = F.squaredNorm();
-  const double scale = norm_sq / 3.0;
-  return norm_sq > kFastMinNormSq && F.determinant() > kFastMinShape * scale * std::sqrt(scale);
-}
-
 Corotation corotate(const Mat3& F, bool want_m) {
   Corotation c;
   std::array<Mat3, 1> r{Mat3::Zero()};
   std::array<bool, 1> ok{};
-  if (polar_gate(F)) newton_polar<1>({F}, {true}, r, ok);
+  polar_rotations<1>({F}, r, ok);
   if (ok[0]) {
     c.R = r[0];
     if (want_m) {
@@ -203,12 +231,11 @@ Corotation corotate(const Mat3& F, bool want_m) {
   return c;
 }
 
-// corotate(F[g], false).R for each of an element's Gauss points, the
-// Newton iterations interleaved (newton_polar): the same rotations.
+// corotate(F[g], false).R for each of an element's Gauss points, their
+// iterations interleaved (polar_rotations): the same rotations.
 void corotate_rotations(const std::array<Mat3, 8>& F, std::array<Mat3, 8>& R) {
-  std::array<bool, 8> gate, ok;
-  for (std::size_t g = 0; g < 8; ++g) gate[g] = polar_gate(F[g]);
-  newton_polar(F, gate, R, ok);
+  std::array<bool, 8> ok;
+  polar_rotations(F, R, ok);
   for (std::size_t g = 0; g < 8; ++g)
     if (!ok[g]) R[g] = corotate(F[g], false).R;  // corotate's own fallback: the SVD
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -458,6 +459,54 @@ TEST(FemDerivatives, CombinedForceAndStiffnessEqualSeparateCalls) {
           }
         }
       }
+}
+
+// The rotation the corotational law uses is the polar factor of F. Under
+// an affine map x = A X every Gauss point has F = A, so each found R must
+// be the SVD's U V^T (with the sign fix for det A < 0): checked near a
+// rotation, where Newton-Schulz runs (|A^T A - I| up to just under 1/2),
+// just past that, where the scaled Newton iteration runs, far from it, and
+// inverted, where the SVD itself does.
+TEST(FemPolar, RotationIsThePolarFactorOfTheDeformationGradient) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const VecX rest = box_positions(kLx, kLy, kLz);
+  const HexElement e = make_hex_element(kIdentityOrder, rest);
+  int tried = 0;
+  for (const double target : {1e-6, 0.05, 0.3, 0.49, 0.51, 0.9, 3.0, -0.3}) {
+    for (int k = 0; k < 20; ++k) {
+      // A symmetric stretch whose |S^2 - I| is |target|, then a rotation.
+      Mat3 d;
+      for (int i = 0; i < 9; ++i) d(i) = u(rng);
+      d = 0.5 * (d + d.transpose()).eval();
+      Eigen::SelfAdjointEigenSolver<Mat3> eig(d);
+      Vec3 sigma_sq = Vec3::Ones() + eig.eigenvalues() * (std::abs(target) / eig.eigenvalues().norm());
+      sigma_sq = sigma_sq.cwiseMax(1e-3);
+      Vec3 sigma = sigma_sq.cwiseSqrt();
+      if (target < 0.0) sigma(0) = -sigma(0);  // inverted
+      const Mat3 S = eig.eigenvectors() * sigma.asDiagonal() * eig.eigenvectors().transpose();
+      const Mat3 A = random_rotation(rng) * S;
+      VecX x(24);
+      for (int a = 0; a < 8; ++a) x.segment<3>(3 * a) = A * rest.segment<3>(3 * a);
+
+      const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Mat3 U = svd.matrixU();
+      if ((U * svd.matrixV().transpose()).determinant() < 0.0) U.col(2) = -U.col(2);
+      const Mat3 expected = U * svd.matrixV().transpose();
+
+      GaussFrames found;
+      hex_energy(e, FemMode::corotational, soft(), x, nullptr, &found);
+      for (int g = 0; g < 8; ++g) {
+        const Mat3& R = found.R[static_cast<std::size_t>(g)];
+        EXPECT_LT((found.F[static_cast<std::size_t>(g)] - A).norm(), 1e-12) << "target " << target;
+        EXPECT_LT((R - expected).norm(), 1e-12) << "target " << target << ", Gauss point " << g;
+        EXPECT_LT((R.transpose() * R - Mat3::Identity()).norm(), 1e-14) << "target " << target;
+        EXPECT_NEAR(R.determinant(), 1.0, 1e-14) << "target " << target;
+      }
+      ++tried;
+    }
+  }
+  EXPECT_EQ(tried, 160);
 }
 
 TEST(FemDerivatives, CorotationalMatchesLinearAtSmallStrain) {
