@@ -448,11 +448,13 @@ void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Ma
   Mat24 K3;
   if (full) K3.noalias() = Yw * Y.transpose();
 
+  // Every block, kept or not (one needs() call costs about what a block
+  // does), handed over in one call.
+  std::array<Mat3, 64> blocks;
   for (int b = 0; b < 8; ++b)
     for (int a = 0; a < 8; ++a) {
-      if (!stiffness.needs(e.nodes[a], e.nodes[b])) continue;
       const Mat3& k1_ab = k1[static_cast<std::size_t>(8 * b + a)];
-      Mat3 blk;
+      Mat3& blk = blocks[static_cast<std::size_t>(8 * b + a)];
       if (full) {
         blk = lambda * k1_ab + K3.block<3, 3>(3 * a, 3 * b);
         blk.diagonal().array() += 2.0 * mu * k1_ab.trace();
@@ -460,8 +462,8 @@ void add_stiffness(const HexElement& e, FemMode mode, const Lame& lame, const Ma
         blk = lambda * k1_ab + mu * k1[static_cast<std::size_t>(8 * a + b)];
         blk.diagonal().array() += mu * k1_ab.trace();
       }
-      stiffness.add(e.nodes[a], e.nodes[b], blk);
     }
+  stiffness.add_element(e.nodes, blocks);
 }
 
 }  // namespace

@@ -73,34 +73,55 @@ class SystemPattern {
     bool needs(int a, int b) const override { return !pattern_.lower_only_ || a >= b; }
     void add(int a, int b, const Mat3& block) override {
       if (!needs(a, b)) return;
+      add_kept(a, b, block);
+    }
+    void add_pair(int a, int b, const Mat3& h) override {
+      add_kept(a, a, h);
+      add_kept(b, b, h);
+      const Mat3 minus_h = -h;
+      if (needs(a, b)) add_kept(a, b, minus_h);
+      if (needs(b, a)) add_kept(b, a, minus_h);
+    }
+    void add_element(const std::array<int, 8>& nodes, const std::array<Mat3, 64>& blocks) override {
+      for (int b = 0; b < 8; ++b)
+        for (int a = 0; a < 8; ++a)
+          if (needs(nodes[a], nodes[b])) add_kept(nodes[a], nodes[b], blocks[static_cast<std::size_t>(8 * b + a)]);
+    }
+    bool finished() const { return k_ == end_; }
+
+   private:
+    void add_kept(int a, int b, const Mat3& block) {
       if (k_ == end_ || pattern_.block_node_[k_] != std::pair{a, b})
         throw std::logic_error("system matrix: a Jacobian block outside the pattern built on the first step");
-      const int* column = pattern_.block_column_.data() + 3 * k_;
-      ++k_;
       // Column c's stored rows of the block are r0..2, in consecutive slots
-      // from column[c] (which is where row r0 sits, less r0).
+      // from column[c] (which is where row r0 sits, less r0). The members
+      // are read into locals first: a store through a double* may alias
+      // them, so the compiler would read them again after every entry.
+      const int column[3] = {pattern_.block_column_[3 * k_], pattern_.block_column_[3 * k_ + 1],
+                             pattern_.block_column_[3 * k_ + 2]};
+      ++k_;
+      double* const value = value_;
+      const double scale = scale_;
       if (a != b) {
         // Rows 0 and 1 of a column as one SSE2 pair: the same products and
         // sums, entry by entry, as three scalar updates.
         for (int c = 0; c < 3; ++c) {
-          double* slot = value_ + column[c];
+          double* slot = value + column[c];
           const double* in = block.data() + 3 * c;
-          Eigen::Map<Vec2>(slot) += scale_ * Eigen::Map<const Vec2>(in);
-          slot[2] += scale_ * in[2];
+          Eigen::Map<Vec2>(slot) += scale * Eigen::Map<const Vec2>(in);
+          slot[2] += scale * in[2];
         }
       } else {
         // Only its lower six entries are stored (and all nine without
         // lower_only, where column[c] is the slot of row 0).
         const int first_row = pattern_.lower_only_ ? 1 : 0;
         for (int c = 0; c < 3; ++c) {
-          double* slot = value_ + column[c];
-          for (int r = first_row * c; r < 3; ++r) slot[r] += scale_ * block(r, c);
+          double* slot = value + column[c];
+          for (int r = first_row * c; r < 3; ++r) slot[r] += scale * block(r, c);
         }
       }
     }
-    bool finished() const { return k_ == end_; }
 
-   private:
     const SystemPattern& pattern_;
     std::size_t k_, end_;
     double* value_;

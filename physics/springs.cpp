@@ -46,12 +46,7 @@ void add_two_node_force(VecX& f, int a, int b, const Vec3& on_b) {
   f.segment<3>(3 * a) -= on_b;
 }
 
-void add_two_node_blocks(JacobianBlocks& k, int a, int b, const Mat3& h) {
-  k.add(a, a, h);
-  k.add(b, b, h);
-  k.add(a, b, -h);
-  k.add(b, a, -h);
-}
+void add_two_node_blocks(JacobianBlocks& k, int a, int b, const Mat3& h) { k.add_pair(a, b, h); }
 
 double spring_energy(const BiphasicLaw& law, const VecX& x, int a, int b) {
   return law.energy((node(x, b) - node(x, a)).norm());

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
+#include <array>
 #include <vector>
 
 namespace lockworm::physics {
@@ -39,6 +40,23 @@ class JacobianBlocks {
   // symmetric matrix drops the other, so its blocks need not be computed
   // (they may still be given; they are ignored).
   virtual bool needs(int /*a*/, int /*b*/) const { return true; }
+  // A two-node element's Jacobian (a spring's, a dashpot's): h at (a, a)
+  // and (b, b), -h at (a, b) and (b, a), given to add() in that order (a
+  // sink may add them without a call per block; it must keep the order).
+  virtual void add_pair(int a, int b, const Mat3& h) {
+    add(a, a, h);
+    add(b, b, h);
+    add(a, b, -h);
+    add(b, a, -h);
+  }
+  // The 64 blocks of one hex element's nodes, block (nodes[a], nodes[b]) at
+  // 8 b + a: add() of each kept one, b then a in 0..7, in one call (a sink
+  // may add them without a call per block; it must keep that order).
+  virtual void add_element(const std::array<int, 8>& nodes, const std::array<Mat3, 64>& blocks) {
+    for (int b = 0; b < 8; ++b)
+      for (int a = 0; a < 8; ++a)
+        if (needs(nodes[a], nodes[b])) add(nodes[a], nodes[b], blocks[static_cast<std::size_t>(8 * b + a)]);
+  }
 
  protected:
   ~JacobianBlocks() = default;
