@@ -16,7 +16,7 @@ uint32_t v_bits(const hls::Formats& f, int32_t v) { return hls::low_bits(static_
 
 FixedPointBackend::FixedPointBackend(std::string name, std::unique_ptr<hls::HostPort> port, const Network& network,
                                      double dt_s, const hls::Formats& formats)
-    : name_(std::move(name)), formats_(formats), port_(std::move(port)) {
+    : name_(std::move(name)), formats_(formats), v_scale_(std::ldexp(1.0, formats.v_frac)), port_(std::move(port)) {
   const CompiledNetwork image = compile(network, dt_s, formats_);
   neurons_ = image.config->n_neurons;
   muscles_ = image.config->n_muscles;
@@ -33,7 +33,10 @@ FixedPointBackend::FixedPointBackend(std::string name, std::unique_ptr<hls::Host
 void FixedPointBackend::set_drive(int neuron, double mV) {
   const int32_t v_max_word = (int32_t{1} << (formats_.v_width() - 1)) - 1;
   const int32_t v_min_word = -(int32_t{1} << (formats_.v_width() - 1));
-  const double scaled = std::round(std::ldexp(mV, formats_.v_frac));
+  // mV times 2^v_frac: a product with a power of two is exact, as ldexp is,
+  // and the same value, without ldexp's library call for every neuron
+  // every step.
+  const double scaled = std::round(mV * v_scale_);
   int32_t word = 0;
   if (!(scaled <= v_max_word)) {  // also catches NaN: saturate high, count it
     word = v_max_word;

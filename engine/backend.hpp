@@ -98,6 +98,7 @@ class FixedPointBackend final : public NeuralBackend {
  private:
   std::string name_;
   hls::Formats formats_;
+  double v_scale_;  // 2^v_frac: a V word per mV
   std::unique_ptr<hls::HostPort> port_;
   int neurons_ = 0;
   int muscles_ = 0;

@@ -137,8 +137,14 @@ void HlsHostPort::write(uint32_t addr, uint32_t data) {
         case kRegStatus:
           if (data & kStatusAccessError) error_ = false;
           break;
-        case kRegNNeurons: c.n_neurons = static_cast<uint16_t>(data & 0x3FFu); break;
-        case kRegNMuscles: c.n_muscles = static_cast<uint16_t>(data & 0xFFu); break;
+        case kRegNNeurons:
+          c.n_neurons = static_cast<uint16_t>(data & 0x3FFu);
+          cycles_known_ = false;
+          break;
+        case kRegNMuscles:
+          c.n_muscles = static_cast<uint16_t>(data & 0xFFu);
+          cycles_known_ = false;
+          break;
         case kRegEExc: c.e_exc = v(); break;
         case kRegEInh: c.e_inh = v(); break;
         case kRegMAlpha: c.muscle_alpha = k(); break;
@@ -153,14 +159,20 @@ void HlsHostPort::write(uint32_t addr, uint32_t data) {
     case kRegionIExt: s.i_ext[off] = v(); break;
     case kRegionKLeak: c.k_leak[off] = k(); break;
     case kRegionELeak: c.e_leak[off] = v(); break;
-    case kRegionRowEnd: c.row_end[off] = static_cast<uint16_t>(data & kRowEndMask); break;
+    case kRegionRowEnd:
+      c.row_end[off] = static_cast<uint16_t>(data & kRowEndMask);
+      cycles_known_ = false;
+      break;
     case kRegionType: c.type[off] = static_cast<uint8_t>(data & 1u); break;
     case kRegionVOn: c.v_on[off] = v(); break;
     case kRegionVOff: c.v_off[off] = v(); break;
     case kRegionSigmoid: c.sigmoid[off] = k(); break;
     case kRegionEntry: c.entry[off] = data; break;
     case kRegionTheta: s.theta[off] = k(); break;
-    case kRegionMRowEnd: c.muscle_row_end[off] = static_cast<uint16_t>(data & kRowEndMask); break;
+    case kRegionMRowEnd:
+      c.muscle_row_end[off] = static_cast<uint16_t>(data & kRowEndMask);
+      cycles_known_ = false;
+      break;
     default: break;
   }
 }
@@ -217,7 +229,10 @@ uint32_t HlsHostPort::step() {
     throw EngineHangError("lw_engine (hls model): step " + std::to_string(steps_ + 1) +
                           " did not finish: hang fault injected");
   engine_step(formats_, *config_, *state_);
-  cycles_ = step_cycles(*config_);
+  if (!cycles_known_) {
+    cycles_ = step_cycles(*config_);
+    cycles_known_ = true;
+  }
   ++steps_;
   done_ = true;
   return cycles_;

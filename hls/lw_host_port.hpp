@@ -102,6 +102,10 @@ class HlsHostPort final : public HostPort {
   bool done_ = false;
   bool error_ = false;
   uint32_t cycles_ = 0;
+  // Whether cycles_ is step_cycles() of the configuration as it is: only the
+  // counts and row ends move it, and walking the rows every step cost about
+  // 1 % of a connectome step.
+  bool cycles_known_ = false;
   uint32_t steps_ = 0;
 };
 

@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "engine/rtl_host_port.hpp"
@@ -74,6 +75,46 @@ const Case kCases[] = {
 
 TEST(EngineEquivalence, RandomNetworksMatchBitForBit) {
   for (const Case& c : kCases) expect_equivalent(c);
+}
+
+// The HLS port keeps its cycle count between steps and works it out again
+// only after a write that moves it (the counts, a row end): a network
+// loaded over another, then single row-end and count writes, must each
+// give the new formula's count, as the RTL's busy counter does.
+TEST(EngineEquivalence, StepCyclesFollowEveryWriteThatMovesThem) {
+  std::mt19937_64 rng(21);
+  hls::HlsHostPort golden;
+  engine::RtlHostPort rtl;
+  auto config = std::make_unique<hls::EngineConfig>();
+  auto state = std::make_unique<hls::EngineState>();
+  uint32_t last = 0;
+  const auto step_both = [&](const char* what) {
+    const uint32_t formula = hls::step_cycles(*config);
+    EXPECT_NE(formula, last) << what << ": the change must move the count, or it tests nothing";
+    last = formula;
+    EXPECT_EQ(golden.step(), formula) << what;
+    EXPECT_EQ(rtl.step(), formula) << what;
+  };
+  for (const hls::RandomSpec spec : {hls::RandomSpec{40, 300, 10, 30, 0.0}, hls::RandomSpec{90, 900, 30, 80, 0.0}}) {
+    hls::random_engine(rng, spec, *config, *state);
+    hls::load(golden, *config, *state);
+    hls::load(rtl, *config, *state);
+    step_both("after a load");
+  }
+  // One word written to both ports: the first value of `field` up from
+  // its own that moves the count.
+  const auto move = [&](auto& field, uint32_t addr, const char* what) {
+    const auto was = field;
+    for (int delta = 1; delta < 8 && hls::step_cycles(*config) == last; ++delta)
+      field = static_cast<std::remove_reference_t<decltype(field)>>(was + delta);
+    golden.write(addr, field);
+    rtl.write(addr, field);
+    step_both(what);
+  };
+  move(config->row_end[3], address(hls::kRegionRowEnd, 3), "a neuron's row end");
+  move(config->muscle_row_end[2], address(hls::kRegionMRowEnd, 2), "a muscle's row end");
+  move(config->n_neurons, address(hls::kRegionReg, hls::kRegNNeurons), "the neuron count");
+  move(config->n_muscles, address(hls::kRegionReg, hls::kRegNMuscles), "the muscle count");
 }
 
 TEST(EngineEquivalence, FullCapacity) {
