@@ -112,11 +112,11 @@ void assemble_forces_but_hexes(const Model& model, const VecX& x, const VecX& v,
     if (jacobians.damping || jacobians.stiffness || jacobians.step) {
       const Mat3 d = damper_jacobian_block(c, axis);
       const Mat3 k = spring_stiffness_block(model, s, axis, active);
-      if (jacobians.damping) add_two_node_blocks(*jacobians.damping, s.a, s.b, d);
-      if (jacobians.stiffness) add_two_node_blocks(*jacobians.stiffness, s.a, s.b, k);
+      if (jacobians.damping) jacobians.damping->add_pair(s.a, s.b, d);
+      if (jacobians.stiffness) jacobians.stiffness->add_pair(s.a, s.b, k);
       if (jacobians.step) {
         const double dt = jacobians.dt;
-        add_two_node_blocks(*jacobians.step, s.a, s.b, dt * d + (dt * dt) * k);
+        jacobians.step->add_pair(s.a, s.b, dt * d + (dt * dt) * k);
       }
     }
   }

@@ -46,8 +46,6 @@ void add_two_node_force(VecX& f, int a, int b, const Vec3& on_b) {
   f.segment<3>(3 * a) -= on_b;
 }
 
-void add_two_node_blocks(JacobianBlocks& k, int a, int b, const Mat3& h) { k.add_pair(a, b, h); }
-
 double spring_energy(const BiphasicLaw& law, const VecX& x, int a, int b) {
   return law.energy((node(x, b) - node(x, a)).norm());
 }
@@ -57,7 +55,7 @@ void spring_add_force(const BiphasicLaw& law, const VecX& x, int a, int b, VecX&
 }
 
 void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, JacobianBlocks& k) {
-  add_two_node_blocks(k, a, b, spring_hessian_block(law, spring_axis(x, a, b), definite));
+  k.add_pair(a, b, spring_hessian_block(law, spring_axis(x, a, b), definite));
 }
 
 void spring_add_stiffness(const BiphasicLaw& law, const VecX& x, int a, int b, bool definite, Triplets& k) {
@@ -76,7 +74,7 @@ void damper_add_force(double c, const VecX& x, const VecX& v, int a, int b, VecX
 }
 
 void damper_add_jacobian(double c, const VecX& x, int a, int b, JacobianBlocks& d) {
-  add_two_node_blocks(d, a, b, damper_jacobian_block(c, spring_axis(x, a, b)));
+  d.add_pair(a, b, damper_jacobian_block(c, spring_axis(x, a, b)));
 }
 
 void damper_add_jacobian(double c, const VecX& x, int a, int b, Triplets& d) {

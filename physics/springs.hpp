@@ -36,13 +36,12 @@ SpringAxis spring_axis(const VecX& x, int a, int b);
 
 // The terms of one element on a given axis. A two-node element's force on a
 // is minus its force on b, and its 3x3 Jacobian blocks are h on (a, a) and
-// (b, b), -h on (a, b) and (b, a) (add_two_node_blocks, in that order).
+// (b, b), -h on (a, b) and (b, a) (JacobianBlocks::add_pair, in that order).
 Vec3 spring_force_on_b(const BiphasicLaw& law, const SpringAxis& s);
 Mat3 spring_hessian_block(const BiphasicLaw& law, const SpringAxis& s, bool definite);
 Vec3 damper_force_on_b(double c, const SpringAxis& s, const VecX& v, int a, int b);
 Mat3 damper_jacobian_block(double c, const SpringAxis& s);
 void add_two_node_force(VecX& f, int a, int b, const Vec3& on_b);
-void add_two_node_blocks(JacobianBlocks& k, int a, int b, const Mat3& h);
 
 // A spring's energy along its length; force and Hessian blocks on its nodes.
 double spring_energy(const BiphasicLaw& law, const VecX& x, int a, int b);
