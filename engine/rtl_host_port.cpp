@@ -6,6 +6,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "Vlw_engine.h"
 #include "Vlw_engine_v6k10.h"
@@ -17,6 +18,23 @@
 #include "Vlw_engine___024root.h"
 #include "Vlw_engine_v6k10___024root.h"
 #pragma GCC diagnostic pop
+
+// Verilator 5.006's scheduler steps, which eval() runs in loops
+// (ModelOf::edge). They are the generated models' own functions, declared in
+// no header; with another Verilator the edge goes through eval() instead.
+#if VERILATOR_VERSION_INTEGER == 5006000
+#define LOCKWORM_RTL_DIRECT_EDGE 1
+#define LOCKWORM_RTL_SCHEDULER(Root)              \
+  void Root##___eval_ico(Root* vlSelf);           \
+  void Root##___eval_triggers__act(Root* vlSelf); \
+  void Root##___eval_act(Root* vlSelf);           \
+  void Root##___eval_nba(Root* vlSelf);
+LOCKWORM_RTL_SCHEDULER(Vlw_engine___024root)
+LOCKWORM_RTL_SCHEDULER(Vlw_engine_v6k10___024root)
+#undef LOCKWORM_RTL_SCHEDULER
+#else
+#define LOCKWORM_RTL_DIRECT_EDGE 0
+#endif
 
 namespace lockworm::engine {
 
@@ -56,24 +74,26 @@ class ModelOf final : public RtlModel {
  public:
   explicit ModelOf(VerilatedContext* context) : top_(context, "lw_engine") {}
   void eval(uint8_t clk, const Pins& pins) override {
+    direct_last_ = false;
     set(pins);
     top_.clk_i = clk;
     top_.eval();
   }
   void rise(const Pins& pins) override {
     set(pins);
-    edge();
+    edge(true);
   }
   uint64_t clock_while_busy(const Pins& pins, uint64_t budget) override {
     set(pins);
     uint64_t n = 0;
-    for (; n < budget && top_.busy_o != 0; ++n) edge();
+    // The pins are set once: only the first edge sees them change.
+    for (; n < budget && top_.busy_o != 0; ++n) edge(n == 0);
     return n;
   }
   bool read_burst(Pins pins, std::span<uint32_t> out) override {
     for (uint32_t& word : out) {
       set(pins);
-      edge();
+      edge(true);
       if (top_.host_rvalid_o == 0) return false;
       word = top_.host_rdata_o;
       ++pins.addr;
@@ -84,7 +104,10 @@ class ModelOf final : public RtlModel {
   uint32_t rdata() const override { return top_.host_rdata_o; }
   bool busy() const override { return top_.busy_o != 0; }
   bool done() const override { return top_.done_o != 0; }
-  void trace(VerilatedFstC* trace, int levels) override { top_.trace(trace, levels); }
+  void trace(VerilatedFstC* trace, int levels) override {
+    top_.trace(trace, levels);
+    traced_ = true;
+  }
   void final() override { top_.final(); }
 
  private:
@@ -102,9 +125,42 @@ class ModelOf final : public RtlModel {
   // next rising eval computes again from the same pins: a fifth of a cycle's
   // cost for nothing. Instead the model's memory of the clock (Verilator
   // 5.006's trigger state) is set to 0, which is all that eval left behind
-  // that the next one reads. With a Verilator that names that memory
-  // otherwise, the falling eval is made as before.
-  void edge() {
+  // that the next one reads.
+  //
+  // With Verilator 5.006 and no waveform, the edge skips eval() and runs its
+  // steps once each: the input-combinational region (the logic that reads
+  // the pins), the triggers (the model's own check of which edges clk_i and
+  // rst_ni made), then the active and sequential regions (every always_ff,
+  // then the logic that reads registers). eval() runs the input region and
+  // the trigger check on every call, changed pins or not, and loops over the
+  // checks until nothing is left to run, which here is after one pass: only
+  // the pins are triggers, and no region writes a pin. So an edge whose pins
+  // are those of the edge before it (a step's busy cycles) runs only the
+  // last two regions, with the triggers the edge before it found. That is
+  // about a quarter of a step's cost (docs/performance.md). Whether the pins
+  // changed is the caller's word. Waveforms go through eval(), whose
+  // activity flags the trace reads.
+  void edge(bool pins_changed) {
+#if LOCKWORM_RTL_DIRECT_EDGE
+    if (!traced_) {
+      auto* root = top_.rootp;
+      if (pins_changed || !direct_last_) {
+        root->__Vtrigrprev__TOP__clk_i = 0;
+        top_.clk_i = 1;
+        root->__VicoTriggered.at(0U) = 1U;
+        scheduler<&Vlw_engine___024root___eval_ico, &Vlw_engine_v6k10___024root___eval_ico>(root);
+        scheduler<&Vlw_engine___024root___eval_triggers__act, &Vlw_engine_v6k10___024root___eval_triggers__act>(root);
+        root->__VnbaTriggered.clear();
+        root->__VnbaTriggered.set(root->__VactTriggered);
+      }
+      direct_last_ = true;
+      scheduler<&Vlw_engine___024root___eval_act, &Vlw_engine_v6k10___024root___eval_act>(root);
+      scheduler<&Vlw_engine___024root___eval_nba, &Vlw_engine_v6k10___024root___eval_nba>(root);
+      return;
+    }
+#endif
+    direct_last_ = false;
+    (void)pins_changed;
     if constexpr (requires { top_.rootp->__Vtrigrprev__TOP__clk_i; }) {
       top_.rootp->__Vtrigrprev__TOP__clk_i = 0;
     } else {
@@ -114,8 +170,19 @@ class ModelOf final : public RtlModel {
     top_.clk_i = 1;
     top_.eval();
   }
+#if LOCKWORM_RTL_DIRECT_EDGE
+  // The step of this model's scheduler: Default's for the default formats'
+  // model, Narrow's for the other.
+  template <auto Default, auto Narrow, class Root>
+  static void scheduler(Root* root) {
+    if constexpr (std::is_same_v<Top, Vlw_engine>) Default(root);
+    else Narrow(root);
+  }
+#endif
 
   Top top_;
+  bool traced_ = false;
+  bool direct_last_ = false;  // the last edge was made here, not by eval()
 };
 
 constexpr hls::Formats kNarrow{6, 10};  // bridge/CMakeLists.txt: -GVFrac=6 -GKFrac=10
