@@ -53,31 +53,44 @@ void FixedPointBackend::set_drive(int neuron, double mV) {
   port_->write(hls::address(hls::kRegionIExt, static_cast<uint32_t>(neuron)), v_bits(formats_, word));
 }
 
+// The closed loop needs theta alone, so a step reads back theta; V is read
+// when it is first asked for after the step (the FPGA link's closed-loop
+// step reads theta only, rtl/fpga/README.md). Nothing writes V between
+// steps, so a later read gives the same words.
 void FixedPointBackend::step() {
   cycles_ = port_->step();
-  port_->read_block(hls::address(hls::kRegionV, 0), v_words_);
+  v_read_ = false;
   port_->read_block(hls::address(hls::kRegionTheta, 0), theta_raw_);
   for (std::size_t m = 0; m < theta_raw_.size(); ++m)
     theta_words_[m] = hls::sign_extend(theta_raw_[m], formats_.k_width());
 }
 
+const std::vector<uint32_t>& FixedPointBackend::v_words() const {
+  if (!v_read_) {
+    port_->read_block(hls::address(hls::kRegionV, 0), v_words_);
+    v_read_ = true;
+  }
+  return v_words_;
+}
+
 double FixedPointBackend::potential_mV(int neuron) const {
-  return from_v(hls::sign_extend(v_words_.at(static_cast<std::size_t>(neuron)), formats_.v_width()), formats_);
+  return from_v(hls::sign_extend(v_words().at(static_cast<std::size_t>(neuron)), formats_.v_width()), formats_);
 }
 
 bool FixedPointBackend::latched(int neuron) const {
-  return (v_words_.at(static_cast<std::size_t>(neuron)) >> formats_.v_width()) & 1u;
+  return (v_words().at(static_cast<std::size_t>(neuron)) >> formats_.v_width()) & 1u;
 }
 
 EngineSnapshot FixedPointBackend::snapshot() const {
-  // The words mirrored after the last step and the drive last written are
+  // The words read back after the last step and the drive last written are
   // exactly what the engine holds (the host port is the only writer), so
-  // saving needs no extra bus traffic.
+  // saving needs no bus traffic beyond V's read-back, if nothing has asked
+  // for V since the step.
   EngineSnapshot s{name_, {}, {}};
   s.integers.reserve(v_words_.size() + theta_words_.size() + drive_.size() + 2);
   s.integers.push_back(cycles_);
   s.integers.push_back(saturations_);
-  for (uint32_t w : v_words_) s.integers.push_back(w);
+  for (uint32_t w : v_words()) s.integers.push_back(w);
   for (int32_t w : theta_words_) s.integers.push_back(w);
   for (int32_t w : drive_) s.integers.push_back(w);
   return s;
@@ -96,6 +109,7 @@ void FixedPointBackend::restore(const EngineSnapshot& s) {
     v_words_[i] = static_cast<uint32_t>(s.integers[k++]);
     port_->write(hls::address(hls::kRegionV, static_cast<uint32_t>(i)), v_words_[i]);
   }
+  v_read_ = true;
   for (std::size_t m = 0; m < theta_words_.size(); ++m) {
     theta_words_[m] = static_cast<int32_t>(s.integers[k++]);
     port_->write(hls::address(hls::kRegionTheta, static_cast<uint32_t>(m)),

@@ -103,7 +103,10 @@ class FixedPointBackend final : public NeuralBackend {
   int neurons_ = 0;
   int muscles_ = 0;
   std::vector<int32_t> drive_;       // V words last written
-  std::vector<uint32_t> v_words_;    // after the last step
+  // V and latch words of the last step, read on demand (v_words()).
+  const std::vector<uint32_t>& v_words() const;
+  mutable std::vector<uint32_t> v_words_;
+  mutable bool v_read_ = true;  // v_words_ holds the engine's V
   std::vector<int32_t> theta_words_;  // sign-extended
   std::vector<uint32_t> theta_raw_;   // as read: the low KWidth bits
   uint32_t cycles_ = 0;

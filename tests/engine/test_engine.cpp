@@ -6,15 +6,19 @@
 // (-GVFrac=6 -GKFrac=10), where every field sits at other bit positions.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "engine/backend.hpp"
 #include "engine/rtl_host_port.hpp"
 #include "hls/random_image.hpp"
+#include "neural/circuits.hpp"
 
 namespace lockworm {
 namespace {
@@ -275,6 +279,46 @@ TEST(EngineHostPort, BlockReadsAreOneBusReadPerWord) {
     EXPECT_EQ(rtl->read(address(hls::kRegionReg, hls::kRegStatus)), hls::kStatusAccessError);
   }
   std::filesystem::remove(path);
+}
+
+// The backend reads theta back after every step and V only when it is asked
+// for (engine/backend.cpp): a worm observed every seventh step, and saved
+// between, reads the same words as one observed every step (and as hls),
+// and its port did one bus read fewer per neuron for each step nobody
+// observed.
+TEST(EngineHostPort, VIsReadBackWhenItIsAskedFor) {
+  const neural::Circuit circuit = neural::motor_circuit();
+  const double dt = 1e-3;
+  auto* every_port = new engine::RtlHostPort();
+  auto* seventh_port = new engine::RtlHostPort();
+  engine::FixedPointBackend every("rtl", std::unique_ptr<hls::HostPort>(every_port), circuit.network, dt);
+  engine::FixedPointBackend seventh("rtl", std::unique_ptr<hls::HostPort>(seventh_port), circuit.network, dt);
+  engine::FixedPointBackend golden("hls", std::make_unique<hls::HlsHostPort>(), circuit.network, dt);
+  const int n = golden.neuron_count();
+  const uint64_t start_every = every_port->cycles(), start_seventh = seventh_port->cycles();
+  int unobserved = 0;
+  for (int step = 1; step <= 70; ++step) {
+    for (int i = 0; i < n; ++i) {
+      const double drive = 30.0 * std::sin(0.07 * step + i);
+      for (engine::FixedPointBackend* b : {&every, &seventh, &golden}) b->set_drive(i, drive);
+    }
+    for (engine::FixedPointBackend* b : {&every, &seventh, &golden}) b->step();
+    for (int m = 0; m < golden.muscle_count(); ++m) ASSERT_EQ(seventh.theta(m), golden.theta(m)) << "muscle " << m;
+    for (int i = 0; i < n; ++i) ASSERT_EQ(every.potential_mV(i), golden.potential_mV(i)) << "neuron " << i;
+    if (step % 7 != 0) {
+      ++unobserved;
+      continue;
+    }
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(seventh.potential_mV(i), golden.potential_mV(i)) << "neuron " << i << " step " << step;
+      ASSERT_EQ(seventh.latched(i), golden.latched(i)) << "neuron " << i << " step " << step;
+    }
+  }
+  // A snapshot right after a step reads V itself (both worms, here).
+  for (engine::FixedPointBackend* b : {&every, &seventh, &golden}) b->step();
+  EXPECT_EQ(seventh.snapshot().integers, every.snapshot().integers);
+  EXPECT_EQ((every_port->cycles() - start_every) - (seventh_port->cycles() - start_seventh),
+            static_cast<uint64_t>(unobserved) * static_cast<uint64_t>(n));
 }
 
 // Tracing is observation only: the same vectors with an FST waveform give the
