@@ -30,7 +30,7 @@ passes scene settings.
 """
 import argparse
 import copy
-import csv
+import importlib.util
 import json
 import math
 import pathlib
@@ -42,9 +42,12 @@ from concurrent.futures import ThreadPoolExecutor
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 LOCKWORM = ROOT / "build" / "bin" / "lockworm"
-BASE = json.loads((ROOT / "networks" / "motor-circuit.json").read_text())
-UNITS = 12
-SETTLE_S = 2.0
+# The rules and the switch counting are unit-rhythm-probe.py's.
+_spec = importlib.util.spec_from_file_location("unit_rhythm_probe", ROOT / "scripts" / "unit-rhythm-probe.py")
+PROBE = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(PROBE)
+BASE = PROBE.BASE
+UNITS = PROBE.UNITS
 
 # name: (low, high, sampled on a log scale)
 SPACE = {
@@ -55,31 +58,8 @@ SPACE = {
 
 
 def network(p):
-    net = copy.deepcopy(BASE)
-    full = int(round(p["full"]))
-    for n in net["neurons"]:
-        field = n.get("proprioceptor")
-        if not field:
-            continue
-        unit = int(n["name"].split("_u")[1])
-        if n["name"].startswith(("DB_", "VB_")):
-            field["from"] = (unit - 1) / UNITS
-            field["to"] = min(1.0, field["from"] + full / UNITS)
-            weight, gain = (0.4 + 0.08 * (unit - 1)) / 0.84, p["bgain"]
-        elif n["name"].startswith(("DA_", "VA_")):
-            field["to"] = unit / UNITS
-            field["from"] = max(0.0, field["to"] - full / UNITS)
-            weight, gain = (0.4 + 0.08 * (UNITS - unit)) / 0.84, 1.3 * p["bgain"]
-        else:
-            continue
-        sensed = round((field["to"] - field["from"]) * UNITS)
-        field["gain_mV"] = gain * ((1 - p["grad"]) + p["grad"] * weight) * (sensed / full) ** p["exp"]
-    mean = 1.0 - 0.6 * 11.5 / 24
-    for m in net["muscle"]:
-        i = int(m["muscle"][3:]) - 1
-        scale = (1 - p["nmj"]) + p["nmj"] * (1.0 - 0.6 * i / 24) / mean
-        m["weight"] = max(-1.99, min(1.99, m["weight"] * scale))
-    return net
+    return PROBE.bbc_fields(copy.deepcopy(BASE), full=int(round(p["full"])), b_gain=p["bgain"],
+                            a_gain=1.3 * p["bgain"], exponent=p["exp"], gradient=p["grad"], nmj=p["nmj"])
 
 
 def settings(p):
@@ -89,24 +69,10 @@ def settings(p):
 
 
 def switch_rates(neurons_csv, classes):
-    """On-switches per second after SETTLE_S of each unit's neuron of each class."""
-    with open(neurons_csv, newline="") as f:
-        rows = csv.reader(f)
-        header = next(rows)
-        cols = [header.index(f"{c}_u{u}_mV") for c in classes for u in range(1, UNITS + 1)]
-        on, count, t0, t1 = [None] * len(cols), [0] * len(cols), None, None
-        for row in rows:
-            t = float(row[0])
-            if t < SETTLE_S:
-                continue
-            t0 = t if t0 is None else t0
-            t1 = t
-            for j, c in enumerate(cols):
-                now = float(row[c]) > -25.0  # mid-band of the -30 / -20 mV latch
-                if on[j] is not None and now and not on[j]:
-                    count[j] += 1
-                on[j] = now
-    return [k / (t1 - t0) for k in count]
+    """On-switches per second of each unit's neuron of each class, the
+    classes one after the other."""
+    rates = PROBE.switch_rates(neurons_csv, classes)
+    return [x for c in classes for x in rates[c]]
 
 
 def run(p, scene, extra=(), backend="hls"):
@@ -222,7 +188,7 @@ def check(p):
              ("backward, 50 rings", "reverse-neural.json", ["worm.rings=50"], "hls")]
     with ThreadPoolExecutor(2) as pool:
         results = list(pool.map(lambda c: (c[0], run(p, c[1], c[2], c[3])), cases))
-    print("on-switches per second after 2 s, units 1 (head) to 12 (tail): dorsal | ventral")
+    print(f"on-switches per second after {PROBE.SETTLE_S:g} s, units 1 (head) to 12 (tail): dorsal | ventral")
     for name, g in results:
         if g is None:
             print(f"{name}: failed")

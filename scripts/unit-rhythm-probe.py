@@ -56,14 +56,15 @@ def tail_compensated(net):
     return net
 
 
-def bbc_rules(net):
+def bbc_fields(net, full=6, b_gain=350.0, a_gain=450.0, exponent=0.5, gradient=0.0, nmj=1.0):
     """Boyle, Berri & Cohen 2012's rules on the motor circuit (worm.cc):
-    fields of 6 units (B-type towards the tail, A-type mirrored towards the
-    head), a field cut short by the body's end scaled by sqrt(sensed/full),
-    the neuromuscular gradient 1 - 0.6 m/24 (normalised to a mean of 1;
-    BBC's extra / 1.5 on the head muscle left out), and per-class gains
-    (B 350 mV, A 450 mV, tuned)."""
-    full = 6
+    fields of `full` units (B-type towards the tail, A-type mirrored towards
+    the head), a field cut short by the body's end scaled by
+    (sensed/full)^exponent (theirs: 0.5), their stretch weight 0.4 + 0.08 i
+    (rising towards the tail for the B-type, towards the head for the
+    A-type) blended in by `gradient`, and their neuromuscular gradient 1 - 0.6 m/24
+    (normalised to a mean of 1; BBC's extra / 1.5 on the head muscle left
+    out) blended in by `nmj`; per-class gains b_gain and a_gain (mV)."""
     for n in net["neurons"]:
         p = n.get("proprioceptor")
         if not p:
@@ -72,21 +73,28 @@ def bbc_rules(net):
         if n["name"].startswith(("DB_", "VB_")):
             p["from"] = (unit - 1) / UNITS
             p["to"] = min(1.0, p["from"] + full / UNITS)
-            gain = 350.0
+            gain, weight = b_gain, (0.4 + 0.08 * (unit - 1)) / 0.84
         elif n["name"].startswith(("DA_", "VA_")):
             p["to"] = unit / UNITS
             p["from"] = max(0.0, p["to"] - full / UNITS)
-            gain = 450.0
+            gain, weight = a_gain, (0.4 + 0.08 * (UNITS - unit)) / 0.84
         else:
             continue
         sensed = round((p["to"] - p["from"]) * UNITS)
-        p["gain_mV"] = gain * (sensed / full) ** 0.5
+        p["gain_mV"] = gain * ((1 - gradient) + gradient * weight) * (sensed / full) ** exponent
     mean = 1.0 - 0.6 * 11.5 / 24
     for m in net["muscle"]:
         index = int(m["muscle"][3:]) - 1
-        scale = (1.0 - 0.6 * index / 24) / mean
+        scale = (1 - nmj) + nmj * (1.0 - 0.6 * index / 24) / mean
         m["weight"] = max(-1.99, min(1.99, m["weight"] * scale))
     return net
+
+
+def bbc_rules(net):
+    """BBC's rules as in the lead (docs/locomotion.md): fields of 6 units,
+    their sqrt tail scaling and neuromuscular gradient, no stretch
+    gradient, gains B 350 mV and A 450 mV (tuned)."""
+    return bbc_fields(net)
 
 
 # The body that goes with bbc_rules (tuned by a random search, see the doc):
